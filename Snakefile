@@ -1,0 +1,36 @@
+# hapsal: reproduction of "Salience of Haptic Features for Interactive Behavior
+# Classification in Physical Human-Human/Robot Collaboration" as a Snakemake DAG.
+#
+#   raw (twin or recorded) -> torque (eq. 2.1) -> segments (2.1.5) -> features (2.3)
+#   -> RF/SVM/MLP, L1O, MDI selection (2.4-2.5) -> pHRI twin + online RF (Ch. 3)
+#   -> task metrics, ANOVA/Tukey -> figures, tables, paper comparison, report.
+#
+# Run: snakemake --cores 2    (see README.md)
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+report: "workflow/report/workflow.rst"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/twin.smk"
+include: "workflow/rules/torque.smk"
+include: "workflow/rules/segmentation.smk"
+include: "workflow/rules/features.smk"
+include: "workflow/rules/classification.smk"
+include: "workflow/rules/hri.smk"
+include: "workflow/rules/statistics.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    input:
+        all_targets(),
+    default_target: True

@@ -1,0 +1,15 @@
+# hapsal workflow configuration (validated by workflow/schemas/config.schema.yaml).
+# Every stage reads only its own section, so changing e.g. `classification` re-runs no
+# simulation, torque or feature job.
+
+# Subject sheet: one row per subject (see workflow/schemas/subjects.schema.yaml).
+subjects: config/subjects.tsv
+
+# Paper's headline figures (compared against ours in results/paper_comparison.md).
+paper_reference: config/paper_reference.yaml
+
+hhi:
+  # Section 2.1.4: Sc1-Sc6 twice each, in one randomised order shared by all dyads.
+  # Drawn once with random.Random(20210601).shuffle and frozen here so it is auditable.
+  trial_order: [Sc5, Sc6, Sc3, Sc3, Sc1, Sc4, Sc6, Sc4, Sc2, Sc5, Sc1, Sc2]
+  sample_rate_hz: 1000

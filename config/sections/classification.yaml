@@ -1,0 +1,32 @@
+# Classification (Sections 2.4.2, 2.5 pHHI; 3.2.1.3 pHRI). See src/hapsal/classification/:
+# models.py (classifiers, trial / L1O splits, decimation), evaluation.py (accuracy, BER,
+# confusion, bootstrap CIs, McNemar), selection.py (MDI ranking, forward selection).
+classification:
+  seed: 20210601                # random_state of every classifier (deterministic forests)
+  models:                       # keyword arguments of the estimators (checked by make_classifier)
+    rf:                         # Section 2.4.2: 100 trees, information gain, unconstrained depth
+      n_estimators: 100
+      criterion: entropy
+      max_depth: null
+      n_jobs: 1                 # trees in parallel; 1 keeps the job to one core
+    svm:                        # Section 2.5.2 comparison: StandardScaler + RBF SVC
+      C: 10.0
+      gamma: scale
+    mlp:                        # Section 2.5.2 "ANN": StandardScaler + MLPClassifier
+      hidden_layer_sizes: [64, 32]
+      max_iter: 300
+  bootstrap:                    # subject-clustered percentile bootstrap (beyond the paper)
+    n_boot: 1000
+    seed: 7
+    level: 0.95
+  hhi:
+    classes: [HT, CT, HR, CR]   # Section 2.1.5 behaviours, confusion-matrix order
+    # 8 trials train, 4 test, for all subjects (2.4.2). A list of trial ids, or an integer
+    # k = every k-th trial of the sorted ids (3 -> T03, T06, T09, T12).
+    test_trials: [T03, T06, T09, T12]
+    rate_hz: 50                 # decimate 1 kHz features to this rate before training; null = full rate
+    forward_max: 30             # forward selection over the first 1..forward_max MDI-ranked features
+  hri:
+    classes: [WH, CD, CP]       # Table 3.1 behaviours
+    test_trials: 4              # every 4th of the 32 training trials -> 24 train / 8 test (3.2.1.3)
+    rate_hz: null               # 125 Hz: train at the control rate the online classifier runs at

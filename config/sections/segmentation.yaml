@@ -1,0 +1,33 @@
+# Automatic segmentation (Section 2.1.5 pHHI; Section 3.2.1.3 pHRI). See
+# src/hapsal/segmentation/auto.py for the procedure and the matching rule.
+# A trial with raw/<study>/<subject>/<trial>.annotation.csv uses the annotation instead.
+segmentation:
+  hhi:
+    smoothing_s: 0.2              # centred moving-average window for pose, rates and wrenches
+    rest_window_s: 4.0            # resting height = median pos_x over the first seconds (grasp beep -> start beep)
+    lift_height_m: 0.03           # airborne when pos_x exceeds the resting height by this much
+    restrict_to_airborne: true    # candidates only between lift-off and put-down
+    ht_speed_threshold_m_s: 0.05  # HT: world horizontal (Y, Z) speed above this
+    hr_yaw_rate_threshold_rad_s: 0.15   # HR: |d rot_x / dt| above this
+    ct_force_threshold_N: 3.0     # CT: opposing horizontal E/S force rise above baseline
+    ct_max_speed_m_s: 0.02        # CT: object horizontally (nearly) static
+    cr_torque_threshold_Nm: 0.5   # CR: opposing tau_E_x / tau_S_x rise above baseline
+    cr_max_yaw_rate_rad_s: 0.05   # CR: yaw (nearly) static
+    baseline_window_s: 10.0       # trailing window of the conflict baseline
+    baseline_quantile: 0.1        # baseline = this rolling quantile of the opposition signal
+    split_dip_ratio: 0.5          # split HT/HR runs at speed dips below ratio x surrounding peaks (only for repeated kinds, e.g. HT, HT); 0 disables
+    min_duration_s: 0.3           # shorter episodes are dropped
+    gap_close_s: 0.2              # gaps shorter than this inside an episode are closed
+    overlap_tolerance_s: 0.2      # matched episodes may overlap the previous one by this much (clipped)
+  hri:
+    smoothing_s: 0.2
+    wh_speed_threshold_m_s: 0.02  # WH: planar (x, y) speed above this, neither CD nor CP
+    direction_min_speed_m_s: 0.02 # motion direction defined above this speed, carried through stops
+    cd_force_threshold_N: 3.0     # CD: opposing lateral (perpendicular to motion) H/R forces
+    cp_force_threshold_N: 5.0     # CP: opposing H/R forces along the motion (one partner brakes)
+    cp_after_peak_fraction: 0.9   # CP only after the speed first reached this share of its peak; null = anywhere
+    cp_window_before_stop_s: null # if set, CP only within this time before the final stop
+    stop_speed_m_s: 0.01          # final stop = last time the speed exceeds this
+    min_duration_s: 0.3
+    gap_close_s: 0.2
+    overlap_tolerance_s: 0.2

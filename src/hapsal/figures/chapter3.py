@@ -1,0 +1,96 @@
+"""Figures of Chapter 3: confusion matrix (Fig. 3.7), online C3 trials (Fig. 3.9) and task
+metrics with significance brackets (Fig. 3.10)."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from hapsal.figures.chapter2 import figure_confusions
+from hapsal.figures.style import plt, save
+from hapsal.torque.summation import sensor_to_object
+
+PRED_NAMES = {0: "None", 1: "WH", 2: "CD", 3: "CP"}
+METRICS = (("V_AVE", "V_AVE (m/s)"), ("TCT", "TCT (s)"), ("F_H_AVE", "F_H_AVE (N)"),
+           ("P_AVE", "P_AVE (W)"))
+
+
+def figure_online_trials(trials: Sequence[str | Path], stem: str | Path) -> None:
+    """Figure 3.9: human and robot xy forces (object frame) with raw and voted predictions."""
+    fig, axes = plt.subplots(2, len(trials), figsize=(4.0 * len(trials), 4.5), squeeze=False,
+                             sharex="col")
+    for col, path in enumerate(trials):
+        path = Path(path)
+        meta = json.loads(path.with_suffix(".json").read_text())
+        t = pd.read_parquet(path)
+        time = t["time"].to_numpy()
+        ax = axes[0, col]
+        for K, colour in (("H", "tab:blue"), ("R", "tab:red")):
+            F, _, _ = sensor_to_object(
+                t[[f"{K}_Fx", f"{K}_Fy", f"{K}_Fz"]].to_numpy(),
+                t[[f"{K}_Tx", f"{K}_Ty", f"{K}_Tz"]].to_numpy(),
+                meta["sensors"][K]["position_m"], meta["sensors"][K]["rotation_sensor_to_object"],
+            )
+            ax.plot(time, F[:, 0], "-", color=colour, lw=0.8, label=f"F_{K}x")
+            ax.plot(time, F[:, 1], "--", color=colour, lw=0.8, label=f"F_{K}y")
+        ax.set_title(f"{meta.get('scenario')} / {meta.get('condition')}")
+        ax.set_ylabel("force (N)")
+        ax = axes[1, col]
+        if "ctrl_raw_pred" in t:
+            ax.vlines(time, 0, t["ctrl_raw_pred"].to_numpy(), color="tab:green", lw=0.3,
+                      label="RP")
+            ax.step(time, t["ctrl_proc_pred"].to_numpy(), where="post", color="tab:orange",
+                    lw=1.2, label="PP")
+        ax.set_yticks(list(PRED_NAMES), list(PRED_NAMES.values()))
+        ax.set_xlabel("time (s)")
+    axes[0, 0].legend(fontsize=6, ncol=2)
+    axes[1, 0].legend(fontsize=6)
+    fig.tight_layout()
+    save(fig, stem)
+
+
+def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | Path,
+                        alpha: float = 0.05) -> None:
+    """Figure 3.10: mean ± SEM per scenario and condition, brackets where Tukey p < alpha."""
+    scenarios = sorted(metrics["scenario"].unique())
+    conditions = sorted(metrics["condition"].unique())
+    fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.0))
+    width = 0.8 / max(len(conditions), 1)
+    for ax, (m, label) in zip(axes, METRICS, strict=True):
+        # Subject means first: the unit of analysis is the subject.
+        g = metrics.groupby(["scenario", "condition", "subject"])[m].mean().reset_index()
+        stats = g.groupby(["scenario", "condition"])[m].agg(["mean", "sem"]).reset_index()
+        top = float(np.nanmax(stats["mean"] + stats["sem"].fillna(0))) if len(stats) else 1.0
+        for j, c in enumerate(conditions):
+            s = stats[stats["condition"] == c].set_index("scenario").reindex(scenarios)
+            x = np.arange(len(scenarios)) + (j - (len(conditions) - 1) / 2) * width
+            ax.bar(x, s["mean"], width, yerr=s["sem"], capsize=2, label=c)
+        level = 0
+        for i, sc in enumerate(scenarios):
+            sig = tukey[(tukey["scenario"] == sc) & (tukey["metric"] == m)
+                        & (tukey["p-tukey"] < alpha)]
+            for row in sig.itertuples():
+                a, b = conditions.index(row.A), conditions.index(row.B)
+                xa = i + (a - (len(conditions) - 1) / 2) * width
+                xb = i + (b - (len(conditions) - 1) / 2) * width
+                y = top * (1.05 + 0.08 * (level % 4))
+                ax.plot([xa, xa, xb, xb], [y * 0.98, y, y, y * 0.98], color="k", lw=0.7)
+                ax.text((xa + xb) / 2, y, "*", ha="center", va="bottom")
+                level += 1
+        ax.set_xticks(range(len(scenarios)), scenarios)
+        ax.set_ylabel(label)
+    axes[0].legend(fontsize=6)
+    fig.tight_layout()
+    save(fig, stem)
+
+
+def chapter3_figures(confusion: str | Path, trials: Sequence[str | Path], metrics: str | Path,
+                     tukey: str | Path, out_dir: str | Path) -> None:
+    out = Path(out_dir)
+    figure_confusions([(confusion, "RF, WPB (WH/CD/CP)")], out / "fig3_7_confusion")
+    figure_online_trials(trials, out / "fig3_9_online_c3")
+    figure_task_metrics(pd.read_csv(metrics), pd.read_csv(tukey), out / "fig3_10_task_metrics")

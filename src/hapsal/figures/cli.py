@@ -1,0 +1,55 @@
+"""``hapsal figure ...`` subcommands (thin shells over hapsal.figures)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def _wrench(args: argparse.Namespace) -> None:
+    from hapsal.figures.chapter2 import figure_wrench_patterns
+
+    titles = []
+    for t in args.tables:
+        meta = json.loads(Path(t).with_suffix(".json").read_text())
+        titles.append(f"{meta['subject']} {meta['trial']} ({meta['scenario']})")
+    figure_wrench_patterns(args.tables, args.segments, titles, args.out)
+
+
+def _chapter2(args: argparse.Namespace) -> None:
+    from hapsal.figures.chapter2 import chapter2_figures
+
+    cfg = json.loads(args.params_json) if args.params_json else {}
+    chapter2_figures(args.results, args.out_dir, cfg.get("forward_marks", [25, 13, 5, 4]))
+
+
+def _chapter3(args: argparse.Namespace) -> None:
+    from hapsal.figures.chapter3 import chapter3_figures
+
+    chapter3_figures(args.confusion, args.trials, args.metrics, args.tukey, args.out_dir)
+
+
+def add_figure_commands(sub, add_config_args) -> None:
+    p = sub.add_parser("figure", help="make figures")
+    fsub = p.add_subparsers(dest="figure", required=True)
+
+    q = fsub.add_parser("wrench-patterns", help="Figure 2.5")
+    q.add_argument("--tables", nargs="+", required=True)
+    q.add_argument("--segments", nargs="+", required=True)
+    q.add_argument("--out", required=True, help="output stem (.png and .pdf)")
+    q.set_defaults(func=_wrench)
+
+    q = fsub.add_parser("chapter2", help="Figures 2.7-2.13")
+    add_config_args(q)
+    q.add_argument("--results", default="results")
+    q.add_argument("--out-dir", required=True)
+    q.set_defaults(func=_chapter2)
+
+    q = fsub.add_parser("chapter3", help="Figures 3.7, 3.9, 3.10")
+    q.add_argument("--confusion", required=True)
+    q.add_argument("--trials", nargs="+", required=True)
+    q.add_argument("--metrics", required=True)
+    q.add_argument("--tukey", required=True)
+    q.add_argument("--out-dir", required=True)
+    q.set_defaults(func=_chapter3)

@@ -1,0 +1,72 @@
+"""Task-performance metrics of a pHRI validation trial (section 3.2.2.1.1, "Task Performance").
+
+``V_AVE  = 1/(t_f - t_i) * int_{t_i}^{t_f} |V(t)| dt``
+``F_H_AVE = 1/(t_f - t_i) * int |F_H(t)| dt``
+``P_AVE  = 1/(t_f - t_i) * int |F_H(t) . V(t)| dt``,   ``TCT = t_f - t_i``.
+
+Definitions chosen here (the paper only says "2% of the maximal velocity" and "the ending
+time of the trial"):
+
+* speed ``|V|`` uses every column of ``V`` (xy or xyz); threshold ``thr = frac * max|V|``;
+* ``t_i`` = time of the first sample with ``|V| > thr``;
+* ``t_f`` = time of the *last* sample with ``|V| > thr``: after it the object stays below the
+  threshold for good, i.e. it is parked.  The 2-s parking wait at the target (3.2.1.2) is
+  therefore excluded automatically as long as the object is still during the wait.  If
+  ``park_wait_s`` is given, ``t_f`` is additionally capped at ``time[-1] - park_wait_s``
+  (the moment the parking wait started when the trial ended right after it), which guards
+  against small drifts during the wait;
+* integrals by the trapezoid rule over the samples ``t_i <= t <= t_f``;
+* ``F_H`` must be expressed in the same frame as ``V`` (robot base frame; in the pHRI twin
+  the object frame is parallel to it). If ``V`` has 2 columns, ``F_H . V`` uses its xy part.
+
+A trial that never moves (max speed 0) or with ``t_f <= t_i`` gives NaN metrics.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["task_metrics"]
+
+
+def _trapz(y: np.ndarray, t: np.ndarray) -> float:
+    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
+
+
+def task_metrics(time: np.ndarray, V: np.ndarray, F_H: np.ndarray, threshold_frac: float = 0.02,
+                 park_wait_s: float | None = None) -> dict[str, float]:
+    """``{V_AVE [m/s], F_H_AVE [N], P_AVE [W], TCT [s], t_i, t_f}`` of one trial (3.2.2.1.1)."""
+    t = np.asarray(time, float)
+    V = np.asarray(V, float)
+    F_H = np.asarray(F_H, float)
+    if V.ndim != 2 or V.shape[1] not in (2, 3) or V.shape[0] != t.size:
+        raise ValueError(f"task_metrics: V must be (n, 2|3) with n = len(time) = {t.size}; "
+                         f"got {V.shape}")
+    if F_H.ndim != 2 or F_H.shape[1] < V.shape[1] or F_H.shape[0] != t.size:
+        raise ValueError(f"task_metrics: F_H must be (n, 3) with n = {t.size}; got {F_H.shape}")
+    if not 0 < threshold_frac < 1:
+        raise ValueError(f"task_metrics: threshold_frac ({threshold_frac}) must be in (0, 1)")
+    nan = {k: float("nan") for k in ("V_AVE", "F_H_AVE", "P_AVE", "TCT", "t_i", "t_f")}
+    speed = np.linalg.norm(V, axis=1)
+    vmax = float(speed.max()) if speed.size else 0.0
+    if vmax <= 0:
+        return nan
+    moving = np.flatnonzero(speed > threshold_frac * vmax)
+    i0, i1 = int(moving[0]), int(moving[-1])
+    if park_wait_s is not None:
+        i1 = min(i1, int(np.searchsorted(t, t[-1] - park_wait_s, side="right")) - 1)
+    if i1 <= i0:
+        return nan
+    sl = slice(i0, i1 + 1)
+    tt = t[sl]
+    tct = float(tt[-1] - tt[0])
+    k = V.shape[1]
+    power = np.abs(np.einsum("ij,ij->i", F_H[sl, :k], V[sl]))
+    return {
+        "V_AVE": _trapz(speed[sl], tt) / tct,
+        "F_H_AVE": _trapz(np.linalg.norm(F_H[sl], axis=1), tt) / tct,
+        "P_AVE": _trapz(power, tt) / tct,
+        "TCT": tct,
+        "t_i": float(tt[0]),
+        "t_f": float(tt[-1]),
+    }

@@ -1,0 +1,495 @@
+"""Readers for raw trials (Parquet, CSV, MATLAB .mat) and their JSON sidecars.
+
+A recorded trial is read as is, its columns are renamed to the canonical names of
+docs/data_formats.md through ``io.column_map``, its values converted from the declared
+units (sidecar ``units``, else ``io.units.<study>``) to SI, and the result validated
+(:mod:`hapsal.io.validate`). pHHI: 1 kHz F/T of experimenter and subject (Sec. 2.1.1);
+pHRI: 125 Hz F/T of human and robot (Sec. 3.1.1).
+
+Accepted ``.mat`` layouts (MATLAB v4/v5/v7 files; v7.3/HDF5 is not supported):
+
+1. ``columns`` + matrix: a cell array (or char matrix) ``columns`` of k names and exactly
+   one other variable, a numeric n x k matrix (conventionally ``data``);
+2. one struct: a single variable that is a struct with one field per column, each a
+   numeric vector of length n;
+3. flat: every variable is a numeric vector of length n, named after its column.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from hapsal.io import validate as _validate
+from hapsal.io.schema import (
+    CANONICAL_UNITS,
+    CTRL_PREFIX,
+    PARTNERS,
+    UNIT_TABLE,
+    input_error,
+    required_columns,
+)
+
+__all__ = [
+    "READERS",
+    "ROTATION_TOLERANCE",
+    "apply_column_map",
+    "convert_units",
+    "load_trial",
+    "read_sidecar",
+    "read_table",
+    "resolve_units",
+    "sidecar_path",
+]
+
+#: Orthonormality / determinant tolerance of ``rotation_sensor_to_object``.
+ROTATION_TOLERANCE = 1e-6
+SIDECAR_REQUIRED_KEYS = ("study", "scenario", "sample_rate_hz", "units", "sensors")
+_REEXPORT = "re-export the file from the recording software (the copy is corrupted or truncated)"
+
+
+# --------------------------------------------------------------------------- tables
+def _read_parquet(path: Path) -> pd.DataFrame:
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.read_table(path).to_pandas()
+    except Exception as exc:  # pyarrow raises ArrowInvalid, OSError, ... for bad files
+        raise input_error(path, "file", f"cannot read Parquet ({exc})", _REEXPORT) from exc
+
+
+def _read_csv(path: Path) -> pd.DataFrame:
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise input_error(path, "file", f"cannot parse CSV ({exc})", _REEXPORT) from exc
+    if df.empty:
+        raise input_error(path, "file", "CSV has a header but no rows", _REEXPORT)
+    return df
+
+
+def _mat_vector(value: Any, path: Path, name: str) -> np.ndarray:
+    arr = np.asarray(value)
+    if arr.dtype == object or not (
+        np.issubdtype(arr.dtype, np.number) or np.issubdtype(arr.dtype, np.bool_)
+    ):
+        raise input_error(path, f"variable {name}", f"not numeric (dtype {arr.dtype})", _MAT_FIX)
+    arr = np.atleast_1d(arr.squeeze())
+    if arr.ndim != 1:
+        raise input_error(path, f"variable {name}", f"shape {arr.shape} is not a vector", _MAT_FIX)
+    return arr
+
+
+_MAT_FIX = (
+    "save the trial as a struct with one field per column, as one vector per column, or as "
+    "an n x k matrix plus a 'columns' cell array of k names (docs in hapsal.io.readers)"
+)
+
+
+def _mat_names(value: Any, path: Path) -> list[str]:
+    arr = np.asarray(value, dtype=object).ravel()
+    names = [str(v).strip() for v in arr]
+    if not names or any(not n for n in names):
+        raise input_error(path, "variable columns", "empty column name(s)", _MAT_FIX)
+    return names
+
+
+def _read_mat(path: Path) -> pd.DataFrame:
+    import scipy.io
+
+    try:
+        mat = scipy.io.loadmat(path, simplify_cells=True)
+    except NotImplementedError as exc:  # MATLAB v7.3 (HDF5)
+        raise input_error(
+            path,
+            "file",
+            f"MATLAB v7.3 (HDF5) files are not supported ({exc})",
+            "re-save in MATLAB with save(file, ..., '-v7')",
+        ) from exc
+    except Exception as exc:  # scipy raises ValueError/OSError/... for bad files
+        raise input_error(path, "file", f"cannot read MATLAB file ({exc})", _REEXPORT) from exc
+    variables = {k: v for k, v in mat.items() if not k.startswith("__")}
+    if not variables:
+        raise input_error(path, "file", "no variables in the MATLAB file", _MAT_FIX)
+
+    if "columns" in variables:  # layout 1: matrix + column names
+        names = _mat_names(variables.pop("columns"), path)
+        if len(variables) != 1:
+            raise input_error(
+                path,
+                "variables",
+                f"'columns' needs exactly one data matrix, found {sorted(variables)}",
+                _MAT_FIX,
+            )
+        ((mname, matrix),) = variables.items()
+        data = np.asarray(matrix)
+        if data.dtype == object or not np.issubdtype(data.dtype, np.number):
+            raise input_error(path, f"variable {mname}", "not a numeric matrix", _MAT_FIX)
+        if data.ndim == 1:  # simplify_cells squeezes 1 x k / n x 1 matrices
+            data = data.reshape(1, -1) if data.size == len(names) else data.reshape(-1, 1)
+        if data.ndim != 2 or data.shape[1] != len(names):
+            raise input_error(
+                path,
+                f"variable {mname}",
+                f"shape {data.shape} does not match {len(names)} column names",
+                _MAT_FIX,
+            )
+        return pd.DataFrame(data, columns=names)
+
+    if len(variables) == 1 and isinstance(next(iter(variables.values())), dict):
+        variables = next(iter(variables.values()))  # layout 2: one struct
+
+    cols = {name: _mat_vector(value, path, name) for name, value in variables.items()}
+    lengths = {len(v) for v in cols.values()}
+    if len(lengths) != 1:
+        raise input_error(
+            path,
+            "variables",
+            f"column vectors have different lengths { {k: len(v) for k, v in cols.items()} }",
+            _MAT_FIX,
+        )
+    return pd.DataFrame(cols)
+
+
+READERS = {".parquet": _read_parquet, ".csv": _read_csv, ".mat": _read_mat}
+
+
+def read_table(path: Path) -> pd.DataFrame:
+    """Read a raw trial table, dispatching on the suffix (.parquet, .csv, .mat).
+
+    Columns keep their recorded names and dtypes; see the module docstring for the
+    accepted .mat layouts. Unreadable, corrupted or truncated files raise
+    :class:`HapsalInputError` naming the file and the fix.
+    """
+    path = Path(path)
+    reader = READERS.get(path.suffix.lower())
+    if reader is None:
+        raise input_error(
+            path,
+            "file",
+            f"unsupported file type {path.suffix!r}",
+            f"export the trial as one of {sorted(READERS)}",
+        )
+    if not path.is_file():
+        raise input_error(path, "file", "file not found", "check the raw data path")
+    df = reader(path)
+    if not isinstance(df.index, pd.RangeIndex):
+        df = df.reset_index()  # a non-default index (e.g. time saved as index) is data
+    dup = df.columns[df.columns.duplicated()].tolist()
+    if dup:
+        raise input_error(path, "columns", f"duplicated column name(s) {dup}", _REEXPORT)
+    return df.reset_index(drop=True)
+
+
+# --------------------------------------------------------------------------- sidecar
+def sidecar_path(path: Path) -> Path:
+    """The sidecar of a trial: same directory and stem, ``.json`` (the path itself if json)."""
+    path = Path(path)
+    return path if path.suffix.lower() == ".json" else path.with_suffix(".json")
+
+
+def _matrix(value: Any, shape: tuple[int, ...], path: Path, field: str) -> np.ndarray:
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        arr = None
+    if arr is None or arr.shape != shape or not np.isfinite(arr).all():
+        raise input_error(
+            path,
+            field,
+            f"must be a finite numeric array of shape {shape}, got {value!r}",
+            "write the sensor geometry as in docs/data_formats.md",
+        )
+    return arr
+
+
+def read_sidecar(path: Path) -> dict:
+    """Read and validate a trial's sidecar JSON (docs/data_formats.md).
+
+    ``path`` is the sidecar or the trial file (its ``.json`` sibling is used). Required
+    keys: study, scenario, sample_rate_hz (> 0), units (column -> unit) and sensors with,
+    for each partner of the study, ``position_m`` (3) and ``rotation_sensor_to_object``
+    (3x3, orthonormal with det +1 within :data:`ROTATION_TOLERANCE`).
+    """
+    spath = sidecar_path(Path(path))
+    if not spath.is_file():
+        raise input_error(
+            spath,
+            "file",
+            "sidecar not found",
+            f"write {spath.name} beside the trial with keys {list(SIDECAR_REQUIRED_KEYS)}",
+        )
+    try:
+        meta = json.loads(spath.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise input_error(spath, "file", f"invalid JSON ({exc})", "fix or re-write it") from exc
+    if not isinstance(meta, dict):
+        raise input_error(spath, "file", "top level is not an object", "write a JSON object")
+    missing = [k for k in SIDECAR_REQUIRED_KEYS if k not in meta]
+    if missing:
+        raise input_error(spath, "keys", f"missing key(s) {missing}", "add them to the sidecar")
+    study = meta["study"]
+    if study not in PARTNERS:
+        raise input_error(spath, "study", f"unknown study {study!r}", f"use {sorted(PARTNERS)}")
+    rate = meta["sample_rate_hz"]
+    if (
+        isinstance(rate, bool)
+        or not isinstance(rate, int | float)
+        or not (math.isfinite(rate) and rate > 0)
+    ):
+        raise input_error(
+            spath,
+            "sample_rate_hz",
+            f"must be a positive number, got {rate!r}",
+            "write the DAQ rate in Hz (1000 for pHHI, 125 for pHRI)",
+        )
+    units = meta["units"]
+    if not isinstance(units, dict) or not all(
+        isinstance(k, str) and isinstance(v, str) for k, v in units.items()
+    ):
+        raise input_error(spath, "units", "must map column names to unit strings", "fix it")
+    sensors = meta["sensors"]
+    if not isinstance(sensors, dict):
+        raise input_error(spath, "sensors", "must be an object per partner", "fix it")
+    for partner in PARTNERS[study]:
+        if not isinstance(sensors.get(partner), dict):
+            raise input_error(
+                spath,
+                f"sensors.{partner}",
+                "missing sensor geometry",
+                "add position_m and rotation_sensor_to_object for this partner",
+            )
+        geo = sensors[partner]
+        _matrix(geo.get("position_m"), (3,), spath, f"sensors.{partner}.position_m")
+        field = f"sensors.{partner}.rotation_sensor_to_object"
+        R = _matrix(geo.get("rotation_sensor_to_object"), (3, 3), spath, field)
+        ortho = float(np.max(np.abs(R.T @ R - np.eye(3))))
+        det = float(np.linalg.det(R))
+        if ortho > ROTATION_TOLERANCE or abs(det - 1.0) > ROTATION_TOLERANCE:
+            raise input_error(
+                spath,
+                field,
+                f"not a proper rotation (max|R^T R - I| = {ortho:.3g}, det = {det:.9g}; "
+                f"tolerance {ROTATION_TOLERANCE:g})",
+                "write an orthonormal matrix with det +1 mapping sensor to object frame",
+            )
+    return meta
+
+
+# --------------------------------------------------------------------------- mapping
+def _allowed_canonical(study: str | None) -> set[str]:
+    if study is None:
+        return set(CANONICAL_UNITS)
+    return set(required_columns(study))
+
+
+def apply_column_map(
+    df: pd.DataFrame,
+    column_map: Mapping[str, str] | None,
+    path: Path | None,
+    units: Mapping[str, str] | None = None,
+    study: str | None = None,
+) -> pd.DataFrame:
+    """Rename recorded columns to canonical names; optionally convert units.
+
+    ``column_map`` maps canonical -> recorded name (``io.column_map.<study>``); canonical
+    columns it does not list are expected under their own name (identity). Keys must be
+    canonical columns (of ``study`` if given) or ``ctrl_*``. If ``units`` (canonical ->
+    declared unit) is given, values are converted to SI with :func:`convert_units`.
+    Missing columns are left for :func:`hapsal.io.validate.check_required_columns`.
+    """
+    column_map = dict(column_map or {})
+    allowed = _allowed_canonical(study)
+    field = f"io.column_map.{study}" if study else "io.column_map"
+    for canon, rec in column_map.items():
+        if canon not in allowed and not str(canon).startswith(CTRL_PREFIX):
+            raise input_error(
+                path,
+                f"{field}.{canon}",
+                "not a canonical column",
+                f"use keys from {sorted(allowed)} (or ctrl_*), mapped to recorded names",
+            )
+        if not isinstance(rec, str) or not rec:
+            raise input_error(path, f"{field}.{canon}", f"bad recorded name {rec!r}", "fix it")
+    recorded = list(column_map.values())
+    dups = sorted({r for r in recorded if recorded.count(r) > 1})
+    if dups:
+        raise input_error(
+            path,
+            field,
+            f"recorded column(s) {dups} mapped to several canonical names",
+            "map each recorded column once",
+        )
+    rename = {rec: canon for canon, rec in column_map.items() if rec in df.columns and rec != canon}
+    # A canonical name already present in the file and also produced by the map is ambiguous.
+    clash = [c for c in rename.values() if c in df.columns and c not in rename]
+    if clash:
+        raise input_error(
+            path,
+            field,
+            f"canonical column(s) {clash} exist in the file and are also mapped from another "
+            "recorded column",
+            "drop the duplicate from the export or fix io.column_map",
+        )
+    out = df.rename(columns=rename)
+    if units is not None:
+        out = convert_units(out, units, path)
+    return out
+
+
+def _unit_factor(col: str, unit: str, path: Path | None) -> float:
+    if unit not in UNIT_TABLE:
+        raise input_error(
+            path,
+            f"units.{col}",
+            f"unknown unit {unit!r}",
+            f"declare one of the accepted units {sorted(UNIT_TABLE)}",
+        )
+    dim, factor = UNIT_TABLE[unit]
+    want = CANONICAL_UNITS[col]
+    want_dim = UNIT_TABLE[want][0]
+    if dim != want_dim:
+        accepted = sorted(u for u, (d, _) in UNIT_TABLE.items() if d == want_dim)
+        raise input_error(
+            path,
+            f"units.{col}",
+            f"unit {unit!r} is a {dim}, column {col} is a {want_dim}",
+            f"declare one of {accepted}",
+        )
+    return factor
+
+
+def convert_units(df: pd.DataFrame, units: Mapping[str, str], path: Path | None) -> pd.DataFrame:
+    """Convert canonical columns from their declared units to SI (s, N, N*m, m, rad).
+
+    ``units`` maps canonical column -> declared unit (e.g. ``mN``, ``mm``, ``deg``, ``ms``);
+    only canonical columns present in both ``df`` and ``units`` are scaled (``ctrl_*`` are
+    unit-free controller outputs). Converted columns become float64.
+    """
+    out = df.copy()
+    for col, unit in units.items():
+        if col not in CANONICAL_UNITS or col not in out.columns:
+            continue
+        factor = _unit_factor(col, unit, path)
+        values = _validate.coerce_float64(out[[col]], path)[col].to_numpy()
+        out[col] = values * factor if factor != 1.0 else values
+    return out
+
+
+def resolve_units(
+    sidecar_units: Mapping[str, str] | None,
+    config_units: Mapping[str, str] | None,
+    column_map: Mapping[str, str] | None,
+    study: str,
+    path: Path | None,
+) -> dict[str, str]:
+    """Declared unit of every required column: sidecar (canonical or recorded key) > config.
+
+    Raises if any required column has no declared unit, or a unit is unknown / of the
+    wrong dimension.
+    """
+    sidecar_units = dict(sidecar_units or {})
+    config_units = dict(config_units or {})
+    column_map = dict(column_map or {})
+    resolved: dict[str, str] = {}
+    for col in required_columns(study):
+        rec = column_map.get(col, col)
+        if col in sidecar_units:
+            resolved[col] = sidecar_units[col]
+        elif rec in sidecar_units:
+            resolved[col] = sidecar_units[rec]
+        elif col in config_units:
+            resolved[col] = config_units[col]
+    undeclared = [c for c in required_columns(study) if c not in resolved]
+    if undeclared:
+        raise input_error(
+            path,
+            "units",
+            f"no unit declared for column(s) {undeclared}",
+            f"declare them in the sidecar 'units' or in config io.units.{study}",
+        )
+    for col, unit in resolved.items():
+        _unit_factor(col, unit, path)
+    return resolved
+
+
+# --------------------------------------------------------------------------- trial
+def _cfg_section(io_cfg: Mapping[str, Any], key: str, study: str) -> dict:
+    section = io_cfg.get(key) or {}
+    if not isinstance(section, Mapping):
+        raise input_error(None, f"io.{key}", "must be a mapping per study", "fix config")
+    value = section.get(study) or {}
+    if not isinstance(value, Mapping):
+        raise input_error(None, f"io.{key}.{study}", "must be a mapping", "fix config")
+    return dict(value)
+
+
+def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any]) -> tuple[pd.DataFrame, dict]:
+    """Read, map, convert and validate one raw trial -> (canonical frame, meta).
+
+    Steps: :func:`read_table`; :func:`read_sidecar`; :func:`apply_column_map` with
+    ``io_cfg["column_map"][study]``; required channels present; units from the sidecar or
+    ``io_cfg["units"][study]`` converted to SI; :func:`hapsal.io.validate.validate_trial`
+    with ``gap_policy`` (default ``"error"``), ``max_gap_samples`` (5) and
+    ``rate_tolerance`` (0.01). ``io_cfg`` is the ``io:`` config section.
+
+    The frame is float64 with canonical columns (``ctrl_*`` last, pHRI only). ``meta`` is
+    the sidecar with ``units`` set to the canonical units and ``units_declared`` (the
+    recorded units), ``column_map`` (applied), ``dropped_columns`` and
+    ``interpolated_gaps`` (``[{column, row, length}]``) added.
+    """
+    path = Path(path)
+    io_cfg = dict(io_cfg or {})
+    required_columns(study)  # validates study
+    df = read_table(path)
+    meta = read_sidecar(path)
+    spath = sidecar_path(path)
+    if meta["study"] != study:
+        raise input_error(
+            spath,
+            "study",
+            f"sidecar says {meta['study']!r}, pipeline expects {study!r}",
+            "put the trial under the right study directory or fix the sidecar",
+        )
+    column_map = _cfg_section(io_cfg, "column_map", study)
+    mapped = apply_column_map(df, column_map, path, study=study)
+    _validate.check_required_columns(mapped, study, path)
+    declared = resolve_units(
+        meta["units"], _cfg_section(io_cfg, "units", study), column_map, study, spath
+    )
+    converted = convert_units(mapped, declared, path)
+    keep = _validate.canonical_columns(list(converted.columns), study)
+    dropped = [str(c) for c in converted.columns if c not in keep]
+
+    canonical_units = {c: CANONICAL_UNITS[c] for c in required_columns(study)}
+    out_meta = dict(meta)
+    out_meta["units_declared"] = declared
+    out_meta["units"] = {
+        **{str(k): v for k, v in meta["units"].items() if str(k).startswith(CTRL_PREFIX)},
+        **canonical_units,
+    }
+    out_meta["column_map"] = column_map
+    out_meta["dropped_columns"] = dropped
+
+    channels = [c for c in required_columns(study) if c != "time"]
+    policy = io_cfg.get("gap_policy", "error")
+    max_gap = io_cfg.get("max_gap_samples", 5)
+    tol = float(io_cfg.get("rate_tolerance", 0.01))
+    frame = _validate.validate_trial(converted, out_meta, study, path, policy, max_gap, tol)
+    before = _validate.coerce_float64(converted[channels], path)
+    gaps = []
+    if policy == "interpolate":
+        for col in channels:
+            starts, lengths = _validate.nonfinite_runs(before[col].to_numpy())
+            gaps += [
+                {"column": col, "row": int(s), "length": int(n)}
+                for s, n in zip(starts, lengths, strict=True)
+            ]
+    out_meta["interpolated_gaps"] = gaps
+    return frame, out_meta

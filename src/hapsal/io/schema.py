@@ -1,0 +1,129 @@
+"""Canonical raw-table schema shared by every reader and stage (docs/data_formats.md).
+
+pHHI (Sec. 2.1.1): two ATI Mini40 F/T sensors sampled at 1 kHz, experimenter ``E`` and
+subject ``S``, plus the camera pose of the object. pHRI (Sec. 3.1.1): two ATI Mini45
+sensors sampled at 125 Hz, human handle ``H`` and robot side ``R``, plus the object pose
+from the robot kinematics and optional ``ctrl_*`` controller-log columns.
+
+All input errors raised by :mod:`hapsal.io` are :class:`HapsalInputError` with the message
+pattern ``"<file>: <field/column/row>: <problem>. Fix: <fix>"`` (see :func:`input_error`).
+"""
+
+from __future__ import annotations
+
+from os import PathLike
+
+__all__ = [
+    "CANONICAL_UNITS",
+    "CTRL_PREFIX",
+    "FT_AXES",
+    "HapsalInputError",
+    "NOMINAL_RATE_HZ",
+    "PARTNERS",
+    "POSE_COLUMNS",
+    "STUDIES",
+    "UNIT_TABLE",
+    "ft_columns",
+    "input_error",
+    "required_columns",
+    "unit_dimension",
+]
+
+
+class HapsalInputError(ValueError):
+    """Bad raw input (file, sidecar or configuration). Message names file, field and fix."""
+
+
+def input_error(
+    path: str | PathLike | None, field: str, problem: str, fix: str
+) -> HapsalInputError:
+    """Build a :class:`HapsalInputError` as ``"<file>: <field>: <problem>. Fix: <fix>"``."""
+    where = "<config>" if path is None else str(path)
+    problem = problem.rstrip(".")
+    fix = fix.rstrip(".")
+    return HapsalInputError(f"{where}: {field}: {problem}. Fix: {fix}.")
+
+
+#: The two partners of each study: pHHI experimenter/subject (Sec. 2.1.1),
+#: pHRI human/robot (Sec. 3.1.1).
+PARTNERS: dict[str, tuple[str, str]] = {"hhi": ("E", "S"), "hri": ("H", "R")}
+STUDIES: tuple[str, ...] = tuple(PARTNERS)
+
+#: Nominal DAQ rates (1 kHz pHHI, 125 Hz pHRI); the check uses the sidecar's declared rate.
+NOMINAL_RATE_HZ: dict[str, float] = {"hhi": 1000.0, "hri": 125.0}
+
+FT_AXES: tuple[str, ...] = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
+POSE_COLUMNS: tuple[str, ...] = ("pos_x", "pos_y", "pos_z", "rot_x", "rot_y", "rot_z")
+CTRL_PREFIX = "ctrl_"
+
+
+def ft_columns(partner: str) -> list[str]:
+    """Force/torque columns of one partner's sensor, e.g. ``E_Fx ... E_Tz``."""
+    return [f"{partner}_{axis}" for axis in FT_AXES]
+
+
+def _check_study(study: str) -> None:
+    if study not in PARTNERS:
+        raise input_error(
+            None, "study", f"unknown study {study!r}", f"use one of {sorted(PARTNERS)}"
+        )
+
+
+def required_columns(study: str) -> list[str]:
+    """Canonical required columns of a raw trial, in canonical order.
+
+    ``time``, the first partner's ``Fx..Tz``, the second partner's ``Fx..Tz``, then the pose
+    ``pos_x..rot_z`` (docs/data_formats.md). ``ctrl_*`` columns (pHRI) are optional and follow.
+    """
+    _check_study(study)
+    first, second = PARTNERS[study]
+    return ["time", *ft_columns(first), *ft_columns(second), *POSE_COLUMNS]
+
+
+def _canonical_units() -> dict[str, str]:
+    units = {"time": "s"}
+    for partners in PARTNERS.values():
+        for partner in partners:
+            for axis in FT_AXES:
+                units[f"{partner}_{axis}"] = "N" if axis.startswith("F") else "N*m"
+    units.update({c: ("m" if c.startswith("pos") else "rad") for c in POSE_COLUMNS})
+    return units
+
+
+#: Canonical SI unit of every canonical column (both studies): s, N, N*m, m, rad.
+CANONICAL_UNITS: dict[str, str] = _canonical_units()
+
+#: Accepted declared units: name -> (dimension, factor to the canonical SI unit).
+#: Several spellings of N*m are accepted because DAQ exports differ.
+UNIT_TABLE: dict[str, tuple[str, float]] = {
+    # time
+    "s": ("time", 1.0),
+    "ms": ("time", 1e-3),
+    "us": ("time", 1e-6),
+    # force
+    "N": ("force", 1.0),
+    "mN": ("force", 1e-3),
+    "kN": ("force", 1e3),
+    # torque
+    "N*m": ("torque", 1.0),
+    "N·m": ("torque", 1.0),
+    "N.m": ("torque", 1.0),
+    "Nm": ("torque", 1.0),
+    "mN*m": ("torque", 1e-3),
+    "mNm": ("torque", 1e-3),
+    "N*mm": ("torque", 1e-3),
+    "Nmm": ("torque", 1e-3),
+    # length
+    "m": ("length", 1.0),
+    "cm": ("length", 1e-2),
+    "mm": ("length", 1e-3),
+    # angle
+    "rad": ("angle", 1.0),
+    "mrad": ("angle", 1e-3),
+    "deg": ("angle", 0.017453292519943295),  # pi / 180
+}
+
+
+def unit_dimension(unit: str) -> str:
+    """Physical dimension (time, force, torque, length, angle) of an accepted unit."""
+    return UNIT_TABLE[unit][0]

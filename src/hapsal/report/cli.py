@@ -1,0 +1,140 @@
+"""``hapsal summarize-hhi | stats-hri | paper-comparison | manifest`` subcommands."""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import json
+from pathlib import Path
+
+import pandas as pd
+
+# Files whose bytes legitimately differ between runs (timings, logs) stay out of the
+# manifest so that two runs of one config give the same MANIFEST.tsv.
+MANIFEST_EXCLUDE = ("logs/", "benchmarks/", "report.html", "MANIFEST.tsv")
+
+
+def _summarize_hhi(args: argparse.Namespace) -> None:
+    from hapsal.io.atomic import write_csv
+    from hapsal.report.provenance import write_provenance
+    from hapsal.report.summarize import forward_table, loso_tables, run_table, to_markdown
+
+    out = Path(args.out_dir)
+    ci = pd.read_csv(args.ci)
+    table = run_table(args.names, args.dirs, ci)
+    main = table[~table["run"].str.startswith(("L1O_", "forward_"))]
+    loso, loso_conf = loso_tables(table, args.names, args.dirs)
+    ranking = pd.read_csv(args.mdi)
+    fwd = forward_table(table, ranking)
+    keep = [f"forward_{n}" for n in (25, 13, 5, 4)]
+    if len(fwd):
+        keep.append(f"forward_{int(fwd.loc[fwd['accuracy'].idxmax(), 'n_features'])}")
+    selected = table[table["run"].isin(keep)]
+    summary = pd.concat([main, selected], ignore_index=True)
+    mcn = pd.read_csv(args.mcnemar)
+    inputs = [Path(d) / "metrics.json" for d in args.dirs] + [args.ci, args.mcnemar, args.mdi]
+    for name, df in (
+        ("classification_hhi", summary), ("loso_hhi", loso), ("loso_confusion_hhi", loso_conf),
+        ("forward_selection_hhi", fwd), ("mdi_ranking_hhi", ranking), ("mcnemar_hhi", mcn),
+    ):
+        write_csv(df, out / f"{name}.csv")
+        (out / f"{name}.md").write_text(to_markdown(df))
+        write_provenance(out / f"{name}.csv", inputs, {}, "summarize_hhi")
+
+
+def _stats_hri(args: argparse.Namespace) -> None:
+    from hapsal.io.atomic import write_csv
+    from hapsal.report.provenance import write_provenance
+    from hapsal.report.summarize import to_markdown
+    from hapsal.statistics.anova import analyse
+
+    cfg = json.loads(args.params_json) if args.params_json else {}
+    metrics = cfg.get("metrics", ["V_AVE", "TCT", "F_H_AVE", "P_AVE"])
+    tm = pd.concat([pd.read_csv(p) for p in args.inputs], ignore_index=True)
+    out = Path(args.out_dir)
+    # The unit of analysis is a subject's mean of its two repetitions per cell.
+    cell = tm.groupby(["subject", "scenario", "condition"], as_index=False)[metrics].mean()
+    parts: dict[str, list[pd.DataFrame]] = {"anova": [], "tukey": [], "rm_anova": []}
+    for sc in sorted(cell["scenario"].unique()):
+        for m in metrics:
+            d = cell[cell["scenario"] == sc]
+            res = analyse(d, dv=m, between="condition", within="condition", subject="subject")
+            for k, df in res.items():
+                parts[k].append(df.assign(scenario=sc, metric=m))
+    write_csv(tm, out / "task_metrics_hri.csv")
+    md = ["# pHRI task metrics: statistics", ""]
+    for k, frames in parts.items():
+        df = pd.concat(frames, ignore_index=True)
+        cols = ["scenario", "metric"] + [c for c in df.columns if c not in ("scenario", "metric")]
+        df = df[cols]
+        write_csv(df, out / f"{k}_hri.csv")
+        write_provenance(out / f"{k}_hri.csv", args.inputs, cfg, "stats_hri")
+        md += [f"## {k}", "", to_markdown(df)]
+    (out / "statistics_hri.md").write_text("\n".join(md))
+
+
+def _paper_comparison(args: argparse.Namespace) -> None:
+    from hapsal.report.comparison import paper_comparison
+
+    text = paper_comparison(args.reference, args.results)
+    tmp = Path(args.out + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(args.out)
+
+
+def snakemake_rule_of(path: str, snakemake_dir: Path) -> str:
+    """Rule that produced ``path``, from Snakemake's per-file metadata record."""
+    key = base64.urlsafe_b64encode(path.encode()).decode()
+    meta = snakemake_dir / "metadata" / key
+    if meta.exists():
+        try:
+            return json.loads(meta.read_text()).get("rule", "unknown")
+        except json.JSONDecodeError:
+            return "unknown"
+    return "unknown"
+
+
+def _manifest(args: argparse.Namespace) -> None:
+    from hapsal.report.provenance import manifest_rows
+
+    root = Path(args.results)
+    files = sorted(
+        str(p) for p in root.rglob("*")
+        if p.is_file() and not any(x in str(p.relative_to(root)) for x in MANIFEST_EXCLUDE)
+        and not p.name.endswith(".tmp")
+    )
+    sm = Path(args.snakemake_dir)
+    rule_of = {f: snakemake_rule_of(f, sm) for f in files}
+    from hapsal.io.atomic import atomic_write
+
+    table = pd.DataFrame(manifest_rows(files, rule_of))
+    atomic_write(args.out, lambda tmp: table.to_csv(tmp, sep="\t", index=False))
+
+
+def add_report_commands(sub, add_config_args) -> None:
+    p = sub.add_parser("summarize-hhi", help="Chapter 2 summary tables")
+    p.add_argument("--names", nargs="+", required=True)
+    p.add_argument("--dirs", nargs="+", required=True)
+    p.add_argument("--ci", required=True)
+    p.add_argument("--mcnemar", required=True)
+    p.add_argument("--mdi", required=True)
+    p.add_argument("--out-dir", required=True)
+    p.set_defaults(func=_summarize_hhi)
+
+    p = sub.add_parser("stats-hri", help="ANOVA/Tukey/RM-ANOVA of the pHRI task metrics")
+    add_config_args(p)
+    p.add_argument("--inputs", nargs="+", required=True)
+    p.add_argument("--out-dir", required=True)
+    p.set_defaults(func=_stats_hri)
+
+    p = sub.add_parser("paper-comparison", help="results/paper_comparison.md")
+    p.add_argument("--reference", required=True)
+    p.add_argument("--results", default="results")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=_paper_comparison)
+
+    p = sub.add_parser("manifest", help="results/MANIFEST.tsv")
+    p.add_argument("--results", default="results")
+    p.add_argument("--snakemake-dir", default=".snakemake")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=_manifest)

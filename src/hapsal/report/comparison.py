@@ -1,0 +1,221 @@
+"""``results/paper_comparison.md``: the paper's headline figures beside ours, and whether
+each qualitative claim holds. The paper's numbers come from ``config/paper_reference.yaml``.
+
+Decision rules for the qualitative claims are stated in the output next to each verdict.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import yaml
+
+ALPHA = 0.05
+
+
+def _fmt_ci(row: pd.Series, key: str, scale: float = 1.0, nd: int = 2) -> str:
+    lo, hi = row.get(f"ci_{key}_low"), row.get(f"ci_{key}_high")
+    if lo is None or pd.isna(lo):
+        return "—"
+    return f"[{lo * scale:.{nd}f}, {hi * scale:.{nd}f}]"
+
+
+def _verdict(ok: bool | None) -> str:
+    return {True: "holds", False: "does not hold", None: "not testable"}[ok]
+
+
+def hhi_section(ref: dict, tables: Path) -> list[str]:
+    cls = pd.read_csv(tables / "classification_hhi.csv").set_index("run")
+    loso = pd.read_csv(tables / "loso_hhi.csv").set_index("run")
+    mdi = pd.read_csv(tables / "mdi_ranking_hhi.csv")
+    mcn = pd.read_csv(tables / "mcnemar_hhi.csv")
+    lines = ["## Chapter 2 (pHHI): accuracy and BER", "",
+             "| run | paper acc. (%) | ours acc. (%) | 95% CI | paper BER | ours BER | 95% CI |",
+             "|---|---|---|---|---|---|---|"]
+
+    def row(label, paper, r):
+        lines.append(
+            f"| {label} | {paper['accuracy']:.2f} | {r['accuracy_pct']:.2f} | "
+            f"{_fmt_ci(r, 'accuracy', 100)} | {paper['ber']:.3f} | {r['ber']:.3f} | "
+            f"{_fmt_ci(r, 'ber', 1, 3)} |"
+        )
+
+    for s, paper in ref["trial_split"].items():
+        row(f"{s} (RF, trial split)", paper, cls.loc[f"{s}_rf"])
+    lm = loso.loc["L1O_mean"]
+    lines.append(
+        f"| WPB L1O (mean of folds ± SD) | {ref['loso_WPB']['accuracy']:.2f} | "
+        f"{lm['accuracy_pct']:.2f} ± {lm['accuracy_pct_sd']:.2f} | — | "
+        f"{ref['loso_WPB']['ber']:.3f} | {lm['ber']:.3f} ± {lm['ber_sd']:.3f} | — |"
+    )
+    for n, paper in ref["forward_selection"].items():
+        key = f"forward_{n}"
+        if key in cls.index:
+            row(f"WPB top-{n} MDI features", paper, cls.loc[key])
+    for m in ("svm", "mlp"):
+        if f"WPB_{m}" in cls.index:
+            r = cls.loc[f"WPB_{m}"]
+            lines.append(f"| WPB {m.upper()} (Fig. 2.10) | — | {r['accuracy_pct']:.2f} | "
+                         f"{_fmt_ci(r, 'accuracy', 100)} | — | {r['ber']:.3f} | "
+                         f"{_fmt_ci(r, 'ber', 1, 3)} |")
+    fwd = cls[cls.index.str.startswith("forward_")]
+    if len(fwd):
+        best = fwd["accuracy_pct"].idxmax()
+        lines += ["", f"Our forward-selection optimum: {fwd.loc[best, 'n_features']} features, "
+                  f"{fwd.loc[best, 'accuracy_pct']:.2f}% (paper: 25 features, 91.25%)."]
+
+    acc = cls["accuracy_pct"]
+
+    def mcnemar_p(a, b):
+        m = mcn[(mcn["a"] == a) & (mcn["b"] == b)]
+        return float(m["pvalue"].iloc[0]) if len(m) else float("nan")
+
+    def beats(a, b):
+        p = mcnemar_p(f"{a}_rf", f"{b}_rf")
+        return acc[f"{a}_rf"] > acc[f"{b}_rf"] and p < ALPHA, p
+
+    claims = []
+    res = [beats(a, b) for a, b in (("FPB", "FSB"), ("TPB", "TSB"), ("WPB", "WSB"))]
+    claims.append((
+        "Plane-based beats space-based (FPB>FSB, TPB>TSB, WPB>WSB)",
+        all(r[0] for r in res),
+        "each pair: higher accuracy and McNemar p < 0.05 on the same test samples; p = "
+        + ", ".join(f"{r[1]:.2g}" for r in res),
+    ))
+    res = [beats(a, b) for a, b in (("WSB", "FSB"), ("WSB", "TSB"), ("WPB", "FPB"),
+                                    ("WPB", "TPB"))]
+    claims.append((
+        "Wrench beats force-only and torque-only (WSB>FSB,TSB; WPB>FPB,TPB)",
+        all(r[0] for r in res),
+        "each pair: higher accuracy and McNemar p < 0.05; p = "
+        + ", ".join(f"{r[1]:.2g}" for r in res),
+    ))
+    conf = {}
+    for s in ("FSB", "FPB", "WPB"):
+        c = pd.read_csv(tables.parent / "hhi" / "classification" / f"{s}_rf" / "confusion.csv")
+        c = c.set_index("true")
+        conf[s] = 0.5 * (c.loc["HT", "HR"] + c.loc["HR", "HT"])
+    ok = all(conf[s] >= max(0.10, 2 * conf["WPB"]) for s in ("FSB", "FPB"))
+    claims.append((
+        "Force-only sets confuse HT and HR",
+        bool(ok),
+        "mean HT↔HR confusion ≥ 10% and ≥ twice WPB's: FSB "
+        f"{100 * conf['FSB']:.1f}%, FPB {100 * conf['FPB']:.1f}%, WPB {100 * conf['WPB']:.1f}%",
+    ))
+    gap = abs(lm["accuracy_pct"] - acc["WPB_rf"])
+    claims.append((
+        "L1O is close to the trial split (WPB)",
+        bool(gap <= 5.0),
+        f"|L1O − trial split| = {gap:.2f} points (rule: ≤ 5; paper: 2.33)",
+    ))
+    top4 = list(mdi.sort_values("rank")["feature"][:4])
+    claims.append((
+        "Top four MDI features are torque features",
+        all("_tau" in f for f in top4),
+        f"our top four: {', '.join(top4)}; paper: {', '.join(ref['mdi_top4'])}",
+    ))
+    lines += ["", "## Chapter 2: qualitative claims", "", "| claim | verdict | evidence |",
+              "|---|---|---|"]
+    lines += [f"| {c} | {_verdict(ok)} | {e} |" for c, ok, e in claims]
+    return lines
+
+
+# Significance statements of Section 3.2.2.1.1: (metric, scenario, A, B, relation)
+# relation ">" / "<": A significantly higher / lower than B; "ns": not significant.
+HRI_STATEMENTS = [
+    ("V_AVE", "ES2", "C2", "C1", ">"), ("V_AVE", "ES2", "C3", "C1", ">"),
+    ("V_AVE", "ES3", "C2", "C1", ">"), ("V_AVE", "ES3", "C3", "C1", ">"),
+    ("TCT", "ES2", "C2", "C1", "<"), ("TCT", "ES2", "C3", "C1", "<"),
+    ("TCT", "ES3", "C2", "C1", "<"), ("TCT", "ES3", "C3", "C1", "<"),
+    ("V_AVE", "ES1", "C2", "C1", "ns"), ("V_AVE", "ES1", "C3", "C1", "ns"),
+    ("TCT", "ES1", "C2", "C1", "ns"), ("TCT", "ES1", "C3", "C1", "ns"),
+    ("V_AVE", "ES1", "C3", "C2", "ns"), ("V_AVE", "ES2", "C3", "C2", "ns"),
+    ("V_AVE", "ES3", "C3", "C2", "ns"), ("TCT", "ES1", "C3", "C2", "ns"),
+    ("TCT", "ES2", "C3", "C2", "ns"), ("TCT", "ES3", "C3", "C2", "ns"),
+    ("F_H_AVE", "ES2", "C3", "C1", "<"), ("F_H_AVE", "ES2", "C3", "C2", "<"),
+    ("F_H_AVE", "ES3", "C3", "C1", "<"), ("F_H_AVE", "ES3", "C3", "C2", "<"),
+    ("F_H_AVE", "ES1", "C3", "C1", "<"),
+    ("F_H_AVE", "ES1", "C2", "C1", "<"), ("F_H_AVE", "ES1", "C2", "C3", "<"),
+    ("F_H_AVE", "ES2", "C2", "C1", ">"), ("F_H_AVE", "ES3", "C2", "C1", ">"),
+    ("P_AVE", "ES1", "C2", "C1", "<"), ("P_AVE", "ES1", "C3", "C1", "<"),
+    ("P_AVE", "ES2", "C3", "C2", "<"),
+]
+
+
+def _pair(tukey: pd.DataFrame, metric: str, scenario: str, a: str, b: str):
+    t = tukey[(tukey["metric"] == metric) & (tukey["scenario"] == scenario)]
+    m = t[(t["A"] == a) & (t["B"] == b)]
+    if len(m):
+        r = m.iloc[0]
+        return float(r["diff"]), float(r["p-tukey"])
+    m = t[(t["A"] == b) & (t["B"] == a)]
+    if len(m):
+        r = m.iloc[0]
+        return -float(r["diff"]), float(r["p-tukey"])
+    return None
+
+
+def hri_section(ref: dict, results: Path) -> list[str]:
+    tables = results / "tables"
+    lines = ["", "## Chapter 3 (pHRI)", ""]
+    ci = pd.read_csv(results / "hri" / "compare" / "ci.csv").set_index("run")
+    r = ci.loc["WPB_rf"]
+    import json
+
+    m = json.loads((results / "hri/classification/WPB_rf/metrics.json").read_text())
+    p = ref["training_WPB"]
+    lines += ["| run | paper acc. (%) | ours acc. (%) | 95% CI | paper BER | ours BER | 95% CI |",
+              "|---|---|---|---|---|---|---|",
+              f"| WH/CD/CP RF, WPB, 24/8 split | {p['accuracy']:.2f} | "
+              f"{100 * m['accuracy']:.2f} | {_fmt_ci(r.add_prefix('ci_'), 'accuracy', 100)} | "
+              f"{p['ber']:.3f} | {m['ber']:.3f} | {_fmt_ci(r.add_prefix('ci_'), 'ber', 1, 3)} |"]
+    metrics_path = tables / "task_metrics_hri.csv"
+    if not metrics_path.exists():
+        return lines
+    tm = pd.read_csv(metrics_path)
+    means = tm.groupby("condition")[["F_H_AVE", "P_AVE"]].mean()
+    lines += ["", "Reductions (mean over all validation trials; reduction of C3 relative to "
+              "the other condition = 100·(other − C3)/other):", "",
+              "| metric | vs | paper (%) | ours (%) |", "|---|---|---|---|"]
+    for metric, paper in ref["reductions_pct"].items():
+        for other in ("C1", "C2"):
+            ours = 100.0 * (means.loc[other, metric] - means.loc["C3", metric]) / means.loc[
+                other, metric]
+            lines.append(f"| {metric} | {other} | {paper[f'C3_vs_{other}']:.2f} | {ours:.2f} |")
+    tukey = pd.read_csv(tables / "tukey_hri.csv")
+    lines += ["", "Significance statements of Section 3.2.2.1.1 (Tukey, p < 0.05):", "",
+              "| metric | scenario | statement | ours: diff (A−B), p | verdict |",
+              "|---|---|---|---|---|"]
+    n_hold = 0
+    for metric, sc, a, b, rel in HRI_STATEMENTS:
+        res = _pair(tukey, metric, sc, a, b)
+        if res is None:
+            ok, ev = None, "—"
+        else:
+            d, pv = res
+            ok = (pv >= ALPHA) if rel == "ns" else (pv < ALPHA and (d > 0) == (rel == ">"))
+            ev = f"{d:.3g}, {pv:.3g}"
+        n_hold += bool(ok)
+        stmt = f"{a} vs {b}: " + {"<": "lower", ">": "higher", "ns": "not significant"}[rel]
+        lines.append(f"| {metric} | {sc} | {stmt} | {ev} | {_verdict(ok)} |")
+    lines += ["", f"{n_hold} of {len(HRI_STATEMENTS)} statements hold in our twin."]
+    return lines
+
+
+def paper_comparison(reference: str | Path, results: str | Path) -> str:
+    ref = yaml.safe_load(Path(reference).read_text())
+    results = Path(results)
+    lines = [
+        "# Paper comparison",
+        "",
+        "Our numbers come from the digital twins (simulated dyads and subjects), not the "
+        "original recordings; the twins were not tuned to the paper's figures. CIs are 95% "
+        "subject-clustered bootstrap intervals. Paper figures: `config/paper_reference.yaml`.",
+        "",
+    ]
+    if (results / "tables" / "classification_hhi.csv").exists():
+        lines += hhi_section(ref["hhi"], results / "tables")
+    if (results / "hri" / "compare" / "ci.csv").exists():
+        lines += hri_section(ref["hri"], results)
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,104 @@
+"""Frame-wise agreement between automatic segments and ground truth / annotation.
+
+Validates the automatic replication of the manual annotation (Section 2.1.5) on the digital
+twins' ground truth. Both segmentations are turned into per-sample labels on the same time
+base (``label_samples``; ``""`` = pause) and compared sample by sample:
+
+* per class ``c``: ``recall`` = share of truth-``c`` frames labelled ``c`` by the automatic
+  segmentation (the class "accuracy"), ``precision`` = share of auto-``c`` frames that are
+  truth-``c``;
+* ``accuracy``: share of equal labels over the frames where either label is non-pause;
+* ``kappa``: Cohen's kappa over all frames with pause as its own class
+  (``sklearn.metrics.cohen_kappa_score``).
+
+``agreement_table`` pools the per-trial confusion matrices (sums of frame counts), so pooled
+recall/precision/kappa equal those of the concatenated frames.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from sklearn.metrics import cohen_kappa_score, confusion_matrix
+
+from hapsal.segmentation.auto import label_samples
+
+PAUSE = "pause"
+
+
+def _kappa_from_confusion(cm: np.ndarray) -> float:
+    """Cohen's kappa from a confusion matrix: (p_o - p_e) / (1 - p_e)."""
+    n = cm.sum()
+    if n == 0:
+        return float("nan")
+    p_o = np.trace(cm) / n
+    p_e = float(cm.sum(0) @ cm.sum(1)) / n**2
+    return float((p_o - p_e) / (1.0 - p_e)) if p_e < 1 else float("nan")
+
+
+def _per_class(cm: np.ndarray, labels: list[str], classes: list[str]) -> dict:
+    out = {}
+    for c in classes:
+        i = labels.index(c)
+        n_truth, n_auto, n_both = cm[i, :].sum(), cm[:, i].sum(), cm[i, i]
+        out[c] = {
+            "n_truth": int(n_truth), "n_auto": int(n_auto), "n_both": int(n_both),
+            "recall": float(n_both / n_truth) if n_truth else float("nan"),
+            "precision": float(n_both / n_auto) if n_auto else float("nan"),
+        }
+    return out
+
+
+def agreement(
+    time: np.ndarray, auto_segments: pd.DataFrame, truth_segments: pd.DataFrame,
+    classes: list[str],
+) -> dict:
+    """Frame-wise agreement of one trial.
+
+    Returns ``{"per_class": {c: {n_truth, n_auto, n_both, recall, precision}}, "accuracy",
+    "kappa", "n_frames", "confusion" (rows truth, columns auto, order ``labels``), "labels"}``
+    with ``labels = classes + ["pause"]``.
+    """
+    classes = list(classes)
+    labels = classes + [PAUSE]
+    auto = label_samples(time, auto_segments)
+    truth = label_samples(time, truth_segments)
+    auto = np.where(auto == "", PAUSE, auto).astype(object)
+    truth = np.where(truth == "", PAUSE, truth).astype(object)
+    unknown = sorted((set(auto) | set(truth)) - set(labels))
+    if unknown:
+        raise ValueError(
+            f"agreement: segment behaviour(s) {unknown} are not in classes={classes}; pass the "
+            f"study's behaviour classes"
+        )
+    cm = confusion_matrix(truth, auto, labels=labels)
+    active = (auto != PAUSE) | (truth != PAUSE)
+    acc = float(np.mean(auto[active] == truth[active])) if active.any() else float("nan")
+    kappa = float(cohen_kappa_score(truth, auto, labels=labels))
+    return {
+        "per_class": _per_class(cm, labels, classes), "accuracy": acc, "kappa": kappa,
+        "n_frames": int(len(auto)), "confusion": cm, "labels": labels,
+    }
+
+
+def agreement_table(results: list[dict]) -> pd.DataFrame:
+    """Pool per-trial ``agreement`` results by summing their confusion matrices.
+
+    One row per class: ``class, n_truth, n_auto, n_both, recall, precision``, plus the pooled
+    non-pause frame ``accuracy`` and pooled Cohen's ``kappa`` (same value on every row).
+    """
+    if not results:
+        raise ValueError("agreement_table: no per-trial results given; segment at least one trial")
+    labels = results[0]["labels"]
+    if any(r["labels"] != labels for r in results):
+        raise ValueError("agreement_table: trials use different class lists; use the same classes")
+    cm = np.sum([r["confusion"] for r in results], axis=0)
+    classes = labels[:-1]
+    per = _per_class(cm, labels, classes)
+    pause = labels.index(PAUSE)
+    active_total = cm.sum() - cm[pause, pause]
+    acc = float(np.trace(cm) - cm[pause, pause]) / active_total if active_total else float("nan")
+    kappa = _kappa_from_confusion(cm)
+    rows = [{"class": c, **per[c], "accuracy": acc, "kappa": kappa} for c in classes]
+    return pd.DataFrame(rows, columns=["class", "n_truth", "n_auto", "n_both", "recall",
+                                       "precision", "accuracy", "kappa"])

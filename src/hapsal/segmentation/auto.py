@@ -1,0 +1,521 @@
+"""Automatic segmentation of interaction behaviours (Section 2.1.5; Section 3.2.1.3).
+
+The dissertation's experimenter annotated the data by hand "based on the expected patterns
+listed in Table 2.1": harmonious segments (HT, HR) from the object pose moving along the
+expected axis, conflicting segments (CT, CR) from the changes in force/torque along the
+conflict axis while the pose stays static; everything else is a pause. This module replicates
+that procedure automatically in three vectorised steps:
+
+1. **Candidate masks** per behaviour, per sample (``hhi_candidate_masks``, ``hri_candidate_masks``).
+   Motion is measured on the *world-frame* pose (pHHI world ``X`` vertical, ``rot_x`` yaw about
+   vertical; pHRI robot base frame, ``z`` up) because the object frame rotates with the object.
+   Conflicts are measured on the *object-frame* forces/torques because that is the frame in which
+   the partners' handles sit on fixed axes (E at ``+z``, S at ``-z``).
+2. **Episodes**: run-length encoding of the masks, closing gaps shorter than ``gap_close_s`` and
+   dropping runs shorter than ``min_duration_s`` (``mask_to_episodes``).
+3. **Matching** to the expected behaviour sequence (Table 2.1 / Table 3.1) with an
+   order-preserving assignment (``match_sequence``): each expected behaviour, in table order,
+   is given at most one candidate episode of its kind; the chosen episodes must follow each other
+   in time (overlap up to ``overlap_tolerance_s`` is clipped). Among all such assignments the one
+   matching the most expected behaviours is chosen, ties broken by the largest total matched
+   duration. When the detector finds, for each kind, exactly as many episodes as expected and in
+   the expected order, this is the plain rule "the k-th detected episode of a kind is the k-th
+   expected behaviour of that kind"; extra episodes (spurious blips, episodes out of the table's
+   order, kinds not expected in the scenario) are dropped and reported.
+
+Time intervals are half-open, ``t_start <= t < t_end``; ``t_end`` is the time of the first
+sample after the episode (or the last sample plus one sample period).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from hapsal.io.schema import input_error
+
+HHI_BEHAVIOURS = ("HT", "CT", "HR", "CR")
+HRI_BEHAVIOURS = ("WH", "CD", "CP")
+KNOWN_BEHAVIOURS = HHI_BEHAVIOURS + HRI_BEHAVIOURS
+
+#: Table 2.1: expected behaviours (after the lift U, before the put-down D) per scenario.
+EXPECTED_HHI: dict[str, list[str]] = {
+    "Sc1": ["HR", "CT"],
+    "Sc2": ["CR", "HT", "HT", "HR"],
+    "Sc3": ["HR", "HT", "HT", "CR"],
+    "Sc4": ["CR", "HT", "CT"],
+    "Sc5": ["HR", "HT", "HT", "HR"],
+    "Sc6": ["CR", "HT", "HT", "CR"],
+}
+
+#: Table 3.1 (training scenarios). ES1-ES3 (Section 3.2.2, validation) are our reading of the
+#: text: ES1 harmony only; ES2 harmony then a direction conflict; ES3 harmony then parking conflict.
+EXPECTED_HRI: dict[str, list[str]] = {
+    "TS1": ["WH"], "TS2": ["WH"], "TS3": ["CD"], "TS4": ["CD"],
+    "TS5": ["WH", "CP"], "TS6": ["WH", "CP"], "TS7": ["WH", "CP"], "TS8": ["WH", "CP"],
+    "TS9": ["WH", "CD"], "TS10": ["WH", "CD"],
+    "TS11": ["CD", "WH", "CP"], "TS12": ["CD", "WH", "CP"],
+    "TS13": ["CD", "WH", "CP"], "TS14": ["CD", "WH", "CP"],
+    "TS15": ["CD", "WH"], "TS16": ["CD", "WH"],
+    "ES1": ["WH"], "ES2": ["WH", "CD"], "ES3": ["WH", "CP"],
+}
+
+SEGMENT_COLUMNS = ["t_start", "t_end", "behaviour", "method"]
+
+_HHI_KEYS = (
+    "smoothing_s", "rest_window_s", "lift_height_m", "restrict_to_airborne",
+    "ht_speed_threshold_m_s", "hr_yaw_rate_threshold_rad_s",
+    "ct_force_threshold_N", "ct_max_speed_m_s", "cr_torque_threshold_Nm",
+    "cr_max_yaw_rate_rad_s", "baseline_window_s", "baseline_quantile",
+    "split_dip_ratio", "min_duration_s", "gap_close_s", "overlap_tolerance_s",
+)
+_HRI_KEYS = (
+    "smoothing_s", "wh_speed_threshold_m_s", "direction_min_speed_m_s",
+    "cd_force_threshold_N", "cp_force_threshold_N", "cp_after_peak_fraction",
+    "cp_window_before_stop_s",
+    "stop_speed_m_s", "min_duration_s", "gap_close_s", "overlap_tolerance_s",
+)
+
+
+# --------------------------------------------------------------------------- helpers
+def expected_sequence(study: str, scenario: str) -> list[str]:
+    """Expected behaviour sequence of a scenario (Table 2.1 for ``hhi``, Table 3.1 for ``hri``)."""
+    table = EXPECTED_HHI if study == "hhi" else EXPECTED_HRI if study == "hri" else None
+    if table is None:
+        raise ValueError(f"study={study!r}: unknown study; use 'hhi' or 'hri'")
+    if scenario not in table:
+        raise ValueError(
+            f"scenario={scenario!r}: not in the expected-behaviour table of study {study!r}; "
+            f"known scenarios: {sorted(table)}"
+        )
+    return list(table[scenario])
+
+
+def _study_cfg(cfg: dict, study: str) -> dict:
+    """Accept the whole ``segmentation`` section, or its ``hhi``/``hri`` subsection."""
+    if "segmentation" in cfg:
+        cfg = cfg["segmentation"]
+    sub = cfg.get(study, cfg)
+    keys = _HHI_KEYS if study == "hhi" else _HRI_KEYS
+    missing = [k for k in keys if k not in sub]
+    if missing:
+        raise ValueError(
+            f"config segmentation.{study}: missing key(s) {missing}; add them to "
+            f"config/sections/segmentation.yaml (see the defaults shipped there)"
+        )
+    return sub
+
+
+def _require_columns(table: pd.DataFrame, cols: list[str], what: str) -> None:
+    missing = [c for c in cols if c not in table.columns]
+    if missing:
+        raise ValueError(
+            f"torque table ({what}): missing column(s) {missing}; the torque stage must write "
+            f"them (docs/data_formats.md, 'Torque table'); available: {list(table.columns)}"
+        )
+
+
+def _sample_period(time: np.ndarray) -> float:
+    if time.size < 2 or not np.all(np.diff(time) > 0):
+        raise ValueError(
+            "torque table column 'time': needs >= 2 strictly increasing samples; "
+            "sort the table by time and drop duplicate time stamps"
+        )
+    return float(np.median(np.diff(time)))
+
+
+def _n(seconds: float, dt: float) -> int:
+    """Window length in samples (at least 1)."""
+    return max(1, int(round(float(seconds) / dt)))
+
+
+def _smooth(x: np.ndarray, n: int) -> np.ndarray:
+    """Centred moving average (pandas rolling; edges use the available samples)."""
+    return pd.Series(x).rolling(n, center=True, min_periods=1).mean().to_numpy()
+
+
+def _rate(x: np.ndarray, time: np.ndarray, n: int) -> np.ndarray:
+    """Smoothed time derivative: smooth (removes the camera's zero-order hold), differentiate,
+    smooth again."""
+    return _smooth(np.gradient(_smooth(x, n), time), n)
+
+
+def _opposition(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Opposing part of two partners' components: min(|a|, |b|) where signs differ, else 0."""
+    return np.where(a * b < 0, np.minimum(np.abs(a), np.abs(b)), 0.0)
+
+
+def _above_baseline(c: np.ndarray, n_base: int, q: float) -> np.ndarray:
+    """Rise of ``c`` above its pre-segment baseline: a trailing rolling low quantile, so the
+    baseline stays at the pre-conflict level unless the conflict fills (1-q) of the window."""
+    base = pd.Series(c).rolling(n_base, min_periods=1).quantile(q).to_numpy()
+    return c - base
+
+
+def _run_ids(mask: np.ndarray) -> np.ndarray:
+    """Integer id of each True-run (0 outside runs)."""
+    starts = mask & ~np.concatenate([[False], mask[:-1]])
+    return np.where(mask, np.cumsum(starts), 0)
+
+
+def _split_at_dips(mask: np.ndarray, speed: np.ndarray, ratio: float) -> np.ndarray:
+    """Remove speed dips inside a motion run so that two consecutive movements without a full
+    stop (e.g. T_y then T_z) become two episodes. A sample is a dip when its speed is below
+    ``ratio`` x min(peak before it, peak after it) within the same run (vectorised with
+    groupby cummax)."""
+    if ratio <= 0 or not mask.any():
+        return mask
+    ids = _run_ids(mask)
+    s = pd.Series(np.where(mask, speed, 0.0))
+    g = pd.Series(ids)
+    left = s.groupby(g).cummax().to_numpy()
+    right = s[::-1].groupby(g[::-1]).cummax()[::-1].to_numpy()
+    dip = speed < ratio * np.minimum(left, right)
+    return mask & ~dip
+
+
+# --------------------------------------------------------------------------- step 2
+def mask_to_episodes(
+    time: np.ndarray, mask: np.ndarray, min_duration_s: float, gap_close_s: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Run-length encode a boolean mask into half-open episodes ``[t_start, t_end)``.
+
+    Gaps shorter than ``gap_close_s`` are closed first, then episodes shorter than
+    ``min_duration_s`` are dropped. Returns (t_start, t_end) arrays.
+    """
+    time = np.asarray(time, dtype=float)
+    mask = np.asarray(mask, dtype=bool)
+    dt = _sample_period(time)
+    edge = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    i0 = np.flatnonzero(edge == 1)
+    i1 = np.flatnonzero(edge == -1)  # exclusive
+    t_ext = np.concatenate([time, [time[-1] + dt]])
+    t0, t1 = t_ext[i0], t_ext[i1]
+    if t0.size > 1:
+        keep_gap = (t0[1:] - t1[:-1]) >= gap_close_s - 1e-12
+        t0 = t0[np.concatenate([[True], keep_gap])]
+        t1 = t1[np.concatenate([keep_gap, [True]])]
+    long = (t1 - t0) >= min_duration_s - 1e-12
+    return t0[long], t1[long]
+
+
+# --------------------------------------------------------------------------- step 1
+def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> dict:
+    """Per-sample candidate masks for HT, HR, CT, CR (pHHI, Section 2.1.5).
+
+    * HT: world horizontal (Y, Z) speed of the centre of mass > ``ht_speed_threshold_m_s``.
+    * HR: |yaw rate| (d rot_x / dt, unwrapped) > ``hr_yaw_rate_threshold_rad_s``.
+    * CT: opposing horizontal object-frame forces of E and S, per axis (y, z)
+      min(|F_E|, |F_S|) where signs differ, combined as a vector norm, risen more than
+      ``ct_force_threshold_N`` above its trailing baseline, while the horizontal speed is
+      below ``ct_max_speed_m_s``.
+    * CR: opposing torques about the object x axis (tau_E_x, tau_S_x of opposite sign),
+      min magnitude risen more than ``cr_torque_threshold_Nm`` above its baseline, while the
+      |yaw rate| is below ``cr_max_yaw_rate_rad_s``.
+
+    All masks are restricted to the airborne period (``pos_x`` above its resting level by
+    ``lift_height_m``; the rest level is the median over the first ``rest_window_s``) when
+    ``restrict_to_airborne`` is true, so grasping, lift-off and put-down are never candidates.
+    """
+    cols = ["time", "pos_x", "pos_y", "pos_z", "rot_x",
+            "F_E_y", "F_E_z", "F_S_y", "F_S_z", "tau_E_x", "tau_S_x"]
+    _require_columns(table, cols, "pHHI segmentation")
+    time = table["time"].to_numpy(float)
+    dt = _sample_period(time)
+    n_s = _n(cfg["smoothing_s"], dt)
+    n_b = _n(cfg["baseline_window_s"], dt)
+    q = float(cfg["baseline_quantile"])
+
+    v_y = _rate(table["pos_y"].to_numpy(float), time, n_s)
+    v_z = _rate(table["pos_z"].to_numpy(float), time, n_s)
+    speed = np.hypot(v_y, v_z)
+    yaw_rate = np.abs(_rate(np.unwrap(table["rot_x"].to_numpy(float)), time, n_s))
+
+    def sm(c: str) -> np.ndarray:
+        return _smooth(table[c].to_numpy(float), n_s)
+
+    c_t = np.hypot(_opposition(sm("F_E_y"), sm("F_S_y")), _opposition(sm("F_E_z"), sm("F_S_z")))
+    c_r = _opposition(sm("tau_E_x"), sm("tau_S_x"))
+
+    if cfg["restrict_to_airborne"]:
+        pos_x = table["pos_x"].to_numpy(float)
+        rest = np.median(pos_x[time <= time[0] + float(cfg["rest_window_s"])])
+        air = _smooth(pos_x, n_s) - rest > float(cfg["lift_height_m"])
+    else:
+        air = np.ones(time.size, bool)
+
+    ht = air & (speed > cfg["ht_speed_threshold_m_s"])
+    hr = air & (yaw_rate > cfg["hr_yaw_rate_threshold_rad_s"])
+    ct = air & (speed < cfg["ct_max_speed_m_s"]) & (
+        _above_baseline(c_t, n_b, q) > cfg["ct_force_threshold_N"])
+    cr = air & (yaw_rate < cfg["cr_max_yaw_rate_rad_s"]) & (
+        _above_baseline(c_r, n_b, q) > cfg["cr_torque_threshold_Nm"])
+
+    # Consecutive same-kind behaviours in the table (e.g. HT, HT) need the dip split.
+    repeats = {a for a, b in zip(expected, expected[1:], strict=False) if a == b}
+    ratio = float(cfg["split_dip_ratio"])
+    if "HT" in repeats:
+        ht = _split_at_dips(ht, speed, ratio)
+    if "HR" in repeats:
+        hr = _split_at_dips(hr, yaw_rate, ratio)
+    return {"HT": ht, "HR": hr, "CT": ct, "CR": cr}
+
+
+def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> dict:
+    """Per-sample candidate masks for WH, CD, CP (pHRI, Sections 3.2.1.1 and 3.2.1.3).
+
+    Reference direction ``u``: the planar (x, y, robot base frame) velocity direction where the
+    smoothed speed exceeds ``direction_min_speed_m_s``, carried forward (then backward) through
+    slow or static periods, so a stand-off keeps the direction of the motion that led to it;
+    ``n`` is ``u`` rotated by +90 deg. Forces are object frame (= base frame for the
+    translation-only pHRI motion). Per sample, the partners' opposition along the motion is
+    ``o_par = min(|F_H.u|, |F_R.u|)`` where the two have opposite signs (else 0), and laterally
+    ``o_lat`` likewise with ``n``.
+
+    * CD (direction conflict): ``o_lat > cd_force_threshold_N`` and ``o_lat >= o_par`` -- each
+      partner pulls the object sideways towards its own target.
+    * CP (parking conflict): ``o_par > cp_force_threshold_N`` and ``o_par > o_lat`` -- one
+      partner brakes (or holds at its parking spot) while the other drives on -- and only after
+      the object first reached ``cp_after_peak_fraction`` of its peak speed ("near the end";
+      null disables) and, if ``cp_window_before_stop_s`` is set, only within that time before the
+      final stop (last time the speed exceeds ``stop_speed_m_s``). The weaker along-motion
+      opposition of a lagging partner during harmonious motion (Section 3.2.2.1.1) stays below
+      the threshold.
+    * WH: speed > ``wh_speed_threshold_m_s`` and neither CD nor CP.
+    """
+    cols = ["time", "pos_x", "pos_y", "F_H_x", "F_H_y", "F_R_x", "F_R_y"]
+    _require_columns(table, cols, "pHRI segmentation")
+    time = table["time"].to_numpy(float)
+    dt = _sample_period(time)
+    n_s = _n(cfg["smoothing_s"], dt)
+    v = np.stack([_rate(table["pos_x"].to_numpy(float), time, n_s),
+                  _rate(table["pos_y"].to_numpy(float), time, n_s)], axis=1)
+    speed = np.linalg.norm(v, axis=1)
+    moving_dir = speed > cfg["direction_min_speed_m_s"]
+    u = np.where(moving_dir[:, None], v / np.maximum(speed, 1e-12)[:, None], np.nan)
+    u = pd.DataFrame(u).ffill().bfill().fillna(0.0).to_numpy()
+    nrm = np.stack([-u[:, 1], u[:, 0]], axis=1)
+
+    def force(k: str) -> np.ndarray:
+        return np.stack([_smooth(table[f"F_{k}_x"].to_numpy(float), n_s),
+                         _smooth(table[f"F_{k}_y"].to_numpy(float), n_s)], axis=1)
+
+    f_h, f_r = force("H"), force("R")
+    o_par = _opposition((f_h * u).sum(1), (f_r * u).sum(1))
+    o_lat = _opposition((f_h * nrm).sum(1), (f_r * nrm).sum(1))
+
+    cd = (o_lat > cfg["cd_force_threshold_N"]) & (o_lat >= o_par)
+    cp = (o_par > cfg["cp_force_threshold_N"]) & (o_par > o_lat)
+    frac = cfg["cp_after_peak_fraction"]
+    if frac is not None and speed.max() > 0:
+        t_peak = time[int(np.argmax(speed >= float(frac) * speed.max()))]
+        cp &= time >= t_peak
+    window = cfg["cp_window_before_stop_s"]
+    if window is not None:
+        going = np.flatnonzero(speed > cfg["stop_speed_m_s"])
+        t_stop = time[going[-1]] if going.size else time[-1]
+        cp &= time >= t_stop - float(window)
+    wh = (speed > cfg["wh_speed_threshold_m_s"]) & ~cd & ~cp
+    return {"WH": wh, "CD": cd, "CP": cp}
+
+
+# --------------------------------------------------------------------------- step 3
+def match_sequence(
+    candidates: pd.DataFrame, expected: list[str], overlap_tolerance_s: float,
+    min_duration_s: float = 0.0,
+) -> tuple[pd.DataFrame, pd.DataFrame, list[int]]:
+    """Order-preserving assignment of candidate episodes to the expected sequence.
+
+    Dynamic programme over (expected position, last used candidate): expected behaviour ``i``
+    may take a candidate of its kind that starts after the previously chosen one and not earlier
+    than its end minus ``overlap_tolerance_s`` (the overlap is clipped, and the clipped episode
+    must still last ``min_duration_s``). Maximises the number of matched expected behaviours,
+    then the total matched duration. Loops run over episodes (tens), not samples.
+
+    Returns (matched segments in time order, dropped candidates with a ``reason`` column,
+    positions in ``expected`` left unmatched).
+    """
+    cand = candidates.sort_values(["t_start", "t_end"], kind="stable").reset_index(drop=True)
+    n, m = len(cand), len(expected)
+    t0 = cand["t_start"].to_numpy(float)
+    t1 = cand["t_end"].to_numpy(float)
+    kind = cand["behaviour"].to_numpy(object)
+    total = float(t1.max() - t0.min()) + 1.0 if n else 1.0
+    # state j = index of the last used candidate, j = n means "none yet"
+    neg = -np.inf
+    score = np.full(n + 1, neg)
+    score[n] = 0.0
+    back: list[np.ndarray] = []  # back[i][k] = previous state when item i took candidate k
+    take: list[np.ndarray] = []  # take[i][state] = True if item i ended in that state by taking
+    prev_t0 = np.concatenate([t0, [-np.inf]])
+    prev_t1 = np.concatenate([t1, [-np.inf]])
+    for i in range(m):
+        new = score.copy()  # skipping item i keeps the state
+        bk = np.full(n + 1, -1)
+        tk = np.zeros(n + 1, bool)
+        for k in np.flatnonzero(kind == expected[i]):
+            ok = (prev_t0 < t0[k]) & (t0[k] >= prev_t1 - overlap_tolerance_s) & (score > neg)
+            ok &= (t1[k] - np.maximum(t0[k], prev_t1)) >= min_duration_s - 1e-12
+            if not ok.any():
+                continue
+            cand_scores = np.where(ok, score, neg)
+            j = int(np.argmax(cand_scores))
+            dur = t1[k] - max(t0[k], prev_t1[j])
+            val = cand_scores[j] + 1.0 + dur / total
+            if val > new[k]:
+                new[k], bk[k], tk[k] = val, j, True
+        score = new
+        back.append(bk)
+        take.append(tk)
+    # backtrack
+    state = int(np.argmax(score))
+    chosen: dict[int, int] = {}  # expected position -> candidate index
+    for i in range(m - 1, -1, -1):
+        if state < n and take[i][state]:
+            chosen[i] = state
+            state = int(back[i][state])
+    rows = []
+    last_end = -np.inf
+    for i in sorted(chosen):
+        k = chosen[i]
+        start = max(t0[k], last_end)
+        rows.append((start, t1[k], expected[i], "auto"))
+        last_end = t1[k]
+    matched = pd.DataFrame(rows, columns=SEGMENT_COLUMNS)
+    matched = matched.astype({"t_start": float, "t_end": float})
+    used = set(chosen.values())
+    drop = cand.loc[[k for k in range(n) if k not in used], ["t_start", "t_end", "behaviour"]]
+    drop = drop.assign(reason=np.where(drop["behaviour"].isin(expected), "surplus_or_order",
+                                       "kind_not_expected")).reset_index(drop=True)
+    missing = [i for i in range(m) if i not in chosen]
+    return matched, drop, missing
+
+
+def detect_candidates(
+    table: pd.DataFrame, expected: list[str], cfg: dict, study: str = "hhi"
+) -> pd.DataFrame:
+    """Candidate episodes of every behaviour of the study (columns t_start, t_end, behaviour)."""
+    sub = _study_cfg(cfg, study)
+    if study == "hhi":
+        masks = hhi_candidate_masks(table, sub, expected)
+    elif study == "hri":
+        masks = hri_candidate_masks(table, sub, expected)
+    else:
+        raise ValueError(f"study={study!r}: unknown study; use 'hhi' or 'hri'")
+    time = table["time"].to_numpy(float)
+    parts = []
+    for b, mask in masks.items():
+        s, e = mask_to_episodes(time, mask, sub["min_duration_s"], sub["gap_close_s"])
+        parts.append(pd.DataFrame({"t_start": s, "t_end": e, "behaviour": b}))
+    out = pd.concat(parts, ignore_index=True)
+    return out.sort_values(["t_start", "t_end"], kind="stable").reset_index(drop=True)
+
+
+def segment_trial(
+    table: pd.DataFrame, expected: list[str], cfg: dict, study: str = "hhi"
+) -> pd.DataFrame:
+    """Automatic segmentation of one trial (Section 2.1.5 / 3.2.1.3).
+
+    ``table`` is a torque table (docs/data_formats.md), ``expected`` the scenario's expected
+    behaviour sequence (``expected_sequence``), ``cfg`` the ``segmentation`` config section (or its
+    ``hhi``/``hri`` subsection). Returns columns t_start, t_end, behaviour, method (``"auto"``),
+    sorted and non-overlapping. ``result.attrs["dropped"]`` lists the dropped candidate episodes
+    (records with a ``reason``) and ``result.attrs["missing"]`` the expected behaviours (position,
+    name) for which no episode was found.
+    """
+    allowed = HHI_BEHAVIOURS if study == "hhi" else HRI_BEHAVIOURS
+    bad = [b for b in expected if b not in allowed]
+    if bad:
+        raise ValueError(
+            f"expected sequence {expected}: behaviour(s) {bad} do not belong to study "
+            f"{study!r}; use names from {list(allowed)} (Table 2.1 / Table 3.1)"
+        )
+    sub = _study_cfg(cfg, study)
+    cand = detect_candidates(table, expected, cfg, study)
+    matched, dropped, missing = match_sequence(
+        cand, expected, float(sub["overlap_tolerance_s"]), float(sub["min_duration_s"]))
+    matched.attrs["dropped"] = dropped.to_dict("records")
+    matched.attrs["missing"] = [(i, expected[i]) for i in missing]
+    return matched
+
+
+# --------------------------------------------------------------------------- annotations
+def load_annotation(path: str | Path, classes: tuple[str, ...] = KNOWN_BEHAVIOURS) -> pd.DataFrame:
+    """Read and validate a manual annotation (or ground-truth) CSV: t_start, t_end, behaviour.
+
+    Rows must have t_end > t_start, be sorted by t_start and not overlap, and use known
+    behaviour names. Returns the segments with ``method = "annotation"``. Errors are
+    ``HapsalInputError`` (a ``ValueError``) "<file>: <row/column>: <problem>. Fix: <fix>."
+    with 1-based data-row numbers (the header is not counted).
+    """
+    path = Path(path)
+    try:
+        df = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise input_error(path, "file", f"cannot read annotation CSV ({exc})",
+                          "fix the CSV or remove the file to use automatic segmentation") from exc
+    need = ["t_start", "t_end", "behaviour"]
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise input_error(path, "header", f"missing column(s) {missing} (found {list(df.columns)})",
+                          "the header must be 't_start,t_end,behaviour'")
+    for c in ("t_start", "t_end"):
+        num = pd.to_numeric(df[c], errors="coerce")
+        bad = np.flatnonzero(num.isna().to_numpy())
+        if bad.size:
+            r = int(bad[0])
+            raise input_error(path, f"row {r + 1}, column {c!r}",
+                              f"{df[c].iloc[r]!r} is not a number", "write times in seconds")
+        df[c] = num.astype(float)
+    df["behaviour"] = df["behaviour"].astype(str).str.strip()
+    unknown = np.flatnonzero(~df["behaviour"].isin(classes).to_numpy())
+    if unknown.size:
+        r = int(unknown[0])
+        raise input_error(path, f"row {r + 1}, column 'behaviour'",
+                          f"{df['behaviour'].iloc[r]!r} is unknown", f"use one of {list(classes)}")
+    t0, t1 = df["t_start"].to_numpy(), df["t_end"].to_numpy()
+    bad = np.flatnonzero(t1 <= t0)
+    if bad.size:
+        r = int(bad[0])
+        raise input_error(path, f"row {r + 1}", f"t_end={t1[r]} is not after t_start={t0[r]}",
+                          "swap or correct the times")
+    bad = np.flatnonzero(np.diff(t0) < 0)
+    if bad.size:
+        r = int(bad[0]) + 1
+        raise input_error(path, f"row {r + 1}",
+                          f"t_start={t0[r]} is before the previous row's t_start={t0[r - 1]}",
+                          "sort the rows by t_start")
+    bad = np.flatnonzero(t0[1:] < t1[:-1])
+    if bad.size:
+        r = int(bad[0]) + 1
+        raise input_error(path, f"row {r + 1}",
+                          f"t_start={t0[r]} overlaps the previous segment ending at {t1[r - 1]}",
+                          "make the segments non-overlapping")
+    out = df[need].copy()
+    out["method"] = "annotation"
+    return out.reset_index(drop=True)
+
+
+def label_samples(time: np.ndarray, segments: pd.DataFrame) -> np.ndarray:
+    """Behaviour label of each sample (``""`` for pause), half-open ``t_start <= t < t_end``.
+
+    ``segments`` must be sorted and non-overlapping (as returned by ``segment_trial`` or
+    ``load_annotation``). Vectorised with ``np.searchsorted``.
+    """
+    time = np.asarray(time, dtype=float)
+    out = np.full(time.shape, "", dtype=object)
+    if len(segments) == 0:
+        return out
+    t0 = segments["t_start"].to_numpy(float)
+    t1 = segments["t_end"].to_numpy(float)
+    if np.any(np.diff(t0) < 0) or np.any(t0[1:] < t1[:-1]):
+        raise ValueError(
+            "segments: must be sorted by t_start and non-overlapping; sort them and resolve "
+            "overlaps (see load_annotation)"
+        )
+    idx = np.searchsorted(t0, time, side="right") - 1
+    inside = (idx >= 0) & (time < t1[np.clip(idx, 0, None)])
+    out[inside] = segments["behaviour"].to_numpy(object)[idx[inside]]
+    return out

@@ -1,0 +1,341 @@
+"""Tests of the wrench metrics (Section 2.3, Table 2.2, Section 2.4.1) and feature sets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from hapsal.features.metrics import (
+    in_plane_torque,
+    metrics_from_torque_table,
+    online_plane_features,
+    plane_based_metrics,
+    space_based_metrics,
+)
+from hapsal.features.sets import (
+    ALL_SET_NAMES,
+    FEATURE_SETS,
+    all_feature_names,
+    feature_set,
+    plane_based_names,
+    space_based_names,
+)
+
+Z = [0.0, 0.0, 0.0]
+
+
+def _scalars(d: dict) -> dict:
+    return {k: float(v[0]) for k, v in d.items()}
+
+
+def _check(got: dict, expected: dict) -> None:
+    for k, v in expected.items():
+        assert got[k] == pytest.approx(v, abs=1e-12), k
+
+
+# ---------------------------------------------------------------- space-based, hand-worked
+
+
+def test_aligned_forces_space():
+    # F_SUM = (0,3,0); alpha = 2/3, beta = 1/3; M_S = 1 - |2 - 1| / 3 = 2/3.
+    m = _scalars(space_based_metrics([0, 2, 0], Z, [0, 1, 0], Z))
+    _check(m, {"M_EE_F": 1, "M_ES_F": 1, "M_TE_F": 1, "M_NE_F": 1, "M_S_F": 2 / 3})
+    # equal aligned forces: maximum similarity
+    m = _scalars(space_based_metrics([0, 1, 0], Z, [0, 1, 0], Z))
+    assert m["M_S_F"] == pytest.approx(1.0)
+
+
+def test_opposing_unequal_forces_space():
+    # F_a=(0,3,0), F_b=(0,-1,0): F_SUM=(0,2,0), alpha=1.5, beta=-0.5 (non-collaborative).
+    m = _scalars(space_based_metrics([0, 3, 0], Z, [0, -1, 0], Z))
+    _check(m, {"M_EE_F": 1, "M_ES_F": 1, "M_TE_F": 0.5, "M_NE_F": 0.5, "M_S_F": 0})
+
+
+def test_perpendicular_forces_space():
+    # F_a=(0,3,0), F_b=(0,0,4): F_SUM=(0,3,4), |F_SUM|=5, alpha=9/25, beta=16/25,
+    # |F_a*|=1.8, |F_b*|=3.2.
+    m = _scalars(space_based_metrics([0, 3, 0], Z, [0, 0, 4], Z))
+    _check(
+        m,
+        {"M_EE_F": 0.6, "M_ES_F": 0.8, "M_TE_F": 5 / 7, "M_NE_F": 1.0, "M_S_F": 0.72},
+    )
+
+
+def test_one_partner_passive():
+    # alpha = 1, beta = 0: the passive partner has efficiency 0 (zero rule).
+    m = _scalars(space_based_metrics([1, 2, 2], Z, Z, Z, partners=("H", "R")))
+    _check(m, {"M_EH_F": 1, "M_ER_F": 0, "M_TE_F": 1, "M_NE_F": 1, "M_S_F": 0})
+
+
+def test_zero_net_force_is_pure_cancellation():
+    m = _scalars(space_based_metrics([1, 2, 2], Z, [-1, -2, -2], Z))
+    _check(m, {"M_EE_F": 0, "M_ES_F": 0, "M_TE_F": 0, "M_NE_F": 0, "M_S_F": 0})
+
+
+def test_pure_torques_space():
+    # forces zero -> force metrics are the documented constant 0; torques opposing:
+    # tau_a=(3,0,4) (|.|=5), tau_b=(-1,0,0): tau_SUM=(2,0,4), |tau_SUM|^2=20,
+    # alpha = 22/20 = 1.1, beta = -2/20 = -0.1.
+    m = _scalars(space_based_metrics(Z, [3, 0, 4], Z, [-1, 0, 0]))
+    s = np.sqrt(20.0)
+    _check(
+        m,
+        {
+            "M_EE_F": 0, "M_ES_F": 0, "M_TE_F": 0, "M_NE_F": 0, "M_S_F": 0,
+            "M_EE_tau": 1.1 * s / 5, "M_ES_tau": 0.1 * s / 1, "M_TE_tau": s / 6,
+            "M_NE_tau": 1 / 1.2, "M_S_tau": 0,
+        },
+    )
+
+
+# ---------------------------------------------------------------- plane-based, hand-worked
+
+
+def test_aligned_forces_planes():
+    # both along +y: xy and yz see the full forces, xz sees nothing (documented zeros).
+    m = _scalars(plane_based_metrics([0, 2, 0], Z, [0, 1, 0], Z))
+    for plane in ("xy", "yz"):
+        _check(m, {f"M_EE_F_{plane}": 1, f"M_ES_F_{plane}": 1, f"M_TE_F_{plane}": 1,
+                   f"M_NE_F_{plane}": 1, f"M_S_F_{plane}": 2 / 3})
+    _check(m, {"M_EE_F_xz": 0, "M_ES_F_xz": 0, "M_TE_F_xz": 0, "M_NE_F_xz": 0, "M_S_F_xz": 0})
+
+
+def test_perpendicular_forces_planes_use_3d_norms():
+    m = _scalars(plane_based_metrics([0, 3, 0], Z, [0, 0, 4], Z))
+    # yz: identical to the space-based case
+    _check(m, {"M_EE_F_yz": 0.6, "M_ES_F_yz": 0.8, "M_TE_F_yz": 5 / 7, "M_NE_F_yz": 1,
+               "M_S_F_yz": 0.72})
+    # xy: F_a_xy=(0,3), F_b_xy=0 -> alpha=1; team efficiency divides by 3-D norms 3+4.
+    _check(m, {"M_EE_F_xy": 1, "M_ES_F_xy": 0, "M_TE_F_xy": 3 / 7, "M_NE_F_xy": 1,
+               "M_S_F_xy": 0})
+    _check(m, {"M_EE_F_xz": 0, "M_ES_F_xz": 1, "M_TE_F_xz": 4 / 7, "M_NE_F_xz": 1,
+               "M_S_F_xz": 0})
+
+
+def test_in_plane_efficiency_divides_by_3d_norm():
+    # F_a=(3,4,0) and F_b=(3,4,0): in xz only the x components (3) remain; |F_k| = 5.
+    m = _scalars(plane_based_metrics([3, 4, 0], Z, [3, 4, 0], Z))
+    _check(m, {"M_EE_F_xz": 0.6, "M_ES_F_xz": 0.6, "M_TE_F_xz": 0.6, "M_NE_F_xz": 1,
+               "M_S_F_xz": 1})
+
+
+def test_plane_torques_hand_worked():
+    # tau_a=(3,0,4), tau_b=(-1,0,0).
+    m = _scalars(plane_based_metrics(Z, [3, 0, 4], Z, [-1, 0, 0]))
+    # axis x: a=3, b=-1, sum 2: M_E = 3/5, 1/1; TE = 2/6; NE = 2/4; S = 1 - |3-1|/2 = 0
+    _check(m, {"M_EE_tau_x": 0.6, "M_ES_tau_x": 1, "M_TE_tau_x": 1 / 3, "M_NE_tau_x": 0.5,
+               "M_S_tau_x": 0})
+    # axis z: a=4, b=0: M_E = 4/5, 0; TE = 4/6; NE = 1; S = 1 - 4/4 = 0
+    _check(m, {"M_EE_tau_z": 0.8, "M_ES_tau_z": 0, "M_TE_tau_z": 2 / 3, "M_NE_tau_z": 1,
+               "M_S_tau_z": 0})
+    # axis y: nobody twists about y -> all 0
+    _check(m, {"M_EE_tau_y": 0, "M_ES_tau_y": 0, "M_TE_tau_y": 0, "M_NE_tau_y": 0,
+               "M_S_tau_y": 0})
+    # all force metrics: forces are zero
+    assert all(m[k] == 0.0 for k in m if "_F_" in k)
+
+
+def test_aligned_plane_torques_similarity():
+    # tau_a=(0,0,2), tau_b=(0,0,1): about z, S = 1 - |2 - 1| / 3 = 2/3.
+    m = _scalars(plane_based_metrics(Z, [0, 0, 2], Z, [0, 0, 1]))
+    _check(m, {"M_EE_tau_z": 1, "M_ES_tau_z": 1, "M_TE_tau_z": 1, "M_NE_tau_z": 1,
+               "M_S_tau_z": 2 / 3})
+
+
+# ---------------------------------------------------------------- identities and invariants
+
+
+def _random_wrenches(n: int, seed: int) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    arrs = [rng.normal(scale=s, size=(n, 3)) for s in (10.0, 1.0, 10.0, 1.0)]
+    # special rows: zeros, passive partner, exact cancellation, single-axis motion
+    arrs[0][:4] = [[0, 0, 0], [1, 2, 3], [1, 2, 3], [0, 5, 0]]
+    arrs[2][:4] = [[0, 0, 0], [0, 0, 0], [-1, -2, -3], [0, 2, 0]]
+    arrs[1][:2] = 0.0
+    arrs[3][:2] = 0.0
+    arrs[3][2] = -arrs[1][2]
+    return tuple(arrs)
+
+
+def test_all_metrics_in_unit_interval_and_finite():
+    args = _random_wrenches(4000, seed=1)
+    out = {**space_based_metrics(*args), **plane_based_metrics(*args)}
+    assert len(out) == 40
+    for name, v in out.items():
+        assert v.shape == (4000,)
+        assert np.all(np.isfinite(v)), name
+        assert v.min() >= 0.0 and v.max() <= 1.0, name
+
+
+def test_team_le_negotiation_and_similarity_le_negotiation():
+    # |F_k*| <= |F_k| gives M_TE <= M_NE; M_S > 0 only in the collaborative mode (M_NE = 1).
+    args = _random_wrenches(4000, seed=2)
+    out = {**space_based_metrics(*args), **plane_based_metrics(*args)}
+    for suffix in ("F", "tau", "F_xy", "F_xz", "F_yz", "tau_x", "tau_y", "tau_z"):
+        te, ne, s = out[f"M_TE_{suffix}"], out[f"M_NE_{suffix}"], out[f"M_S_{suffix}"]
+        assert np.all(te <= ne + 1e-12), suffix
+        assert np.all(s <= ne + 1e-12), suffix
+        assert np.all(ne[s > 0] == 1.0), suffix
+
+
+def test_closed_forms_equal_literal_paper_formulas():
+    rng = np.random.default_rng(3)
+    F_a, F_b = rng.normal(size=(500, 3)), rng.normal(size=(500, 3))
+    m = space_based_metrics(F_a, np.zeros((500, 3)), F_b, np.zeros((500, 3)))
+    S = F_a + F_b
+    s2 = (S * S).sum(1)
+    Fa_star = ((F_a * S).sum(1) / s2)[:, None] * S
+    Fb_star = ((F_b * S).sum(1) / s2)[:, None] * S
+    n = np.linalg.norm
+    np.testing.assert_allclose(m["M_EE_F"], n(Fa_star, axis=1) / n(F_a, axis=1), atol=1e-12)
+    np.testing.assert_allclose(m["M_ES_F"], n(Fb_star, axis=1) / n(F_b, axis=1), atol=1e-12)
+    np.testing.assert_allclose(
+        m["M_TE_F"], n(S, axis=1) / (n(F_a, axis=1) + n(F_b, axis=1)), atol=1e-12
+    )
+    np.testing.assert_allclose(
+        m["M_NE_F"], n(S, axis=1) / (n(Fa_star, axis=1) + n(Fb_star, axis=1)), atol=1e-10
+    )
+    lit_s = 1 - np.abs((n(Fa_star, axis=1) - n(Fb_star, axis=1)) / n(S, axis=1))
+    np.testing.assert_allclose(m["M_S_F"], lit_s, atol=1e-9)
+    # the collaborative/non-collaborative split of eq. 2.4: |delta| <= 1/2 <=> M_NE = 1
+    alpha = (F_a * S).sum(1) / s2
+    delta = 0.5 - alpha
+    assert np.all((m["M_NE_F"] == 1.0) == (np.abs(delta) <= 0.5))
+
+
+def test_partner_swap_symmetry():
+    F_a, tau_a, F_b, tau_b = _random_wrenches(300, seed=4)
+    m1 = plane_based_metrics(F_a, tau_a, F_b, tau_b)
+    m2 = plane_based_metrics(F_b, tau_b, F_a, tau_a)
+    for suffix in ("F_xy", "F_xz", "F_yz", "tau_x", "tau_y", "tau_z"):
+        np.testing.assert_array_equal(m1[f"M_EE_{suffix}"], m2[f"M_ES_{suffix}"])
+        for k in ("TE", "NE", "S"):
+            np.testing.assert_allclose(m1[f"M_{k}_{suffix}"], m2[f"M_{k}_{suffix}"],
+                                       atol=1e-15)
+
+
+def test_in_plane_torque_identity():
+    # tau_k_A = tau_m[axis] + (r x F_A)[axis] == (r x F + tau_m)[axis]
+    rng = np.random.default_rng(5)
+    r, F, tau_m = rng.normal(size=(200, 3)), rng.normal(size=(200, 3)), rng.normal(size=(200, 3))
+    total = np.cross(r, F) + tau_m
+    for plane, axis in (("xy", 2), ("xz", 1), ("yz", 0)):
+        np.testing.assert_allclose(in_plane_torque(r, F, tau_m, plane), total[:, axis],
+                                   atol=1e-12)
+    # hand-worked: r=(0,0,0.15) (handle at +z), F=(10,2,3), tau_m=0; about x:
+    # (r x F)_x = r_y F_z - r_z F_y = -0.15*2 = -0.3, independent of F_x (out-of-plane).
+    assert in_plane_torque([0, 0, 0.15], [10, 2, 3], Z, "yz")[0] == pytest.approx(-0.3)
+    with pytest.raises(ValueError, match="plane"):
+        in_plane_torque(r, F, tau_m, "xx")
+
+
+def test_no_nan_for_zero_and_tiny_inputs():
+    zeros = np.zeros((3, 3))
+    tiny = np.full((3, 3), 1e-12)
+    for args in [(zeros,) * 4, (tiny, tiny, -tiny, -tiny), (tiny, zeros, zeros, tiny)]:
+        out = {**space_based_metrics(*args), **plane_based_metrics(*args)}
+        for name, v in out.items():
+            assert np.all(v == 0.0), name  # all below eps -> the documented constant 0
+
+
+def test_eps_threshold_is_used():
+    # |F_b| = 1e-6: below eps=1e-3 -> treated as passive, above eps=1e-9 -> computed.
+    F_b = [0, 1e-6, 0]
+    m_big = _scalars(space_based_metrics([0, 1, 0], Z, F_b, Z, eps=1e-3))
+    m_small = _scalars(space_based_metrics([0, 1, 0], Z, F_b, Z, eps=1e-9))
+    assert m_big["M_ES_F"] == 0.0
+    assert m_small["M_ES_F"] == pytest.approx(1.0)
+
+
+def test_bad_inputs_raise():
+    with pytest.raises(ValueError, match="F_a"):
+        space_based_metrics(np.zeros((2, 2)), np.zeros((2, 3)), np.zeros((2, 3)),
+                            np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="non-finite"):
+        plane_based_metrics([np.nan, 0, 0], Z, Z, Z)
+    with pytest.raises(ValueError, match="sample counts"):
+        plane_based_metrics(np.zeros((2, 3)), np.zeros((3, 3)), np.zeros((2, 3)),
+                            np.zeros((2, 3)))
+    with pytest.raises(ValueError, match="non-finite"):
+        online_plane_features(np.array([np.inf, 0, 0]), np.zeros(3), np.zeros(3), np.zeros(3))
+
+
+# ---------------------------------------------------------------- table and online path
+
+
+def _torque_table(n: int, partners=("E", "S"), seed: int = 6) -> pd.DataFrame:
+    args = _random_wrenches(n, seed)
+    a, b = partners
+    data = {"time": np.arange(n) / 1000.0}
+    for k, F, tau in ((a, args[0], args[1]), (b, args[2], args[3])):
+        for i, c in enumerate("xyz"):
+            data[f"F_{k}_{c}"] = F[:, i]
+            data[f"tau_{k}_{c}"] = tau[:, i]
+    return pd.DataFrame(data, index=pd.RangeIndex(10, 10 + n)), args
+
+
+def test_metrics_from_torque_table_order_and_values():
+    df, args = _torque_table(50, ("H", "R"))
+    out = metrics_from_torque_table(df, partners=("H", "R"))
+    assert list(out.columns) == all_feature_names(("H", "R"))
+    assert out.shape == (50, 40)
+    assert out.index.equals(df.index)
+    ref = plane_based_metrics(*args, partners=("H", "R"))
+    np.testing.assert_array_equal(out["M_EH_tau_y"].to_numpy(), ref["M_EH_tau_y"])
+    ref_s = space_based_metrics(*args, partners=("H", "R"))
+    np.testing.assert_array_equal(out["M_NE_F"].to_numpy(), ref_s["M_NE_F"])
+    with pytest.raises(ValueError, match="missing columns"):
+        metrics_from_torque_table(df.drop(columns=["tau_R_z"]), partners=("H", "R"))
+    with pytest.raises(ValueError, match="missing columns"):
+        metrics_from_torque_table(df)  # E/S columns absent
+
+
+def test_online_plane_features_matches_vectorised():
+    args = _random_wrenches(300, seed=7)
+    ref = plane_based_metrics(*args)
+    ref_mat = np.column_stack([ref[k] for k in plane_based_names()])
+    for i in range(300):
+        got = online_plane_features(args[0][i], args[1][i], args[2][i], args[3][i])
+        assert got.shape == (30,)
+        np.testing.assert_allclose(got, ref_mat[i], atol=1e-12, rtol=0)
+    # plain lists are accepted too
+    got = online_plane_features([0, 3, 0], [3, 0, 4], [0, 0, 4], [-1, 0, 0])
+    assert got[plane_based_names().index("M_TE_F_xy")] == pytest.approx(3 / 7)
+
+
+# ---------------------------------------------------------------- feature sets
+
+
+def test_feature_names_and_set_sizes():
+    sizes = {"FSB": 5, "FPB": 15, "TSB": 5, "TPB": 15, "WSB": 10, "WPB": 30}
+    assert set(ALL_SET_NAMES) == set(sizes)
+    for name, n in sizes.items():
+        names = feature_set(name)
+        assert len(names) == n == len(set(names))
+    assert feature_set("FSB") == ["M_EE_F", "M_ES_F", "M_TE_F", "M_NE_F", "M_S_F"]
+    assert feature_set("WSB") == feature_set("FSB") + feature_set("TSB")
+    assert feature_set("WPB") == feature_set("FPB") + feature_set("TPB")
+    assert feature_set("WPB") == plane_based_names()
+    assert feature_set("WSB") == space_based_names()
+    # every Table 2.4 name exists in WPB (torques by axis, forces by plane)
+    table_24 = ["M_ES_tau_y", "M_ES_tau_x", "M_EE_tau_y", "M_TE_tau_x", "M_ES_F_xy",
+                "M_EE_tau_x", "M_EE_F_xz", "M_ES_F_xz", "M_TE_F_xy", "M_EE_F_xy",
+                "M_NE_tau_x", "M_TE_F_xz", "M_EE_tau_z", "M_ES_tau_z", "M_TE_tau_z",
+                "M_NE_F_yz", "M_EE_F_yz", "M_ES_F_yz", "M_S_F_xy", "M_S_F_xz", "M_TE_F_yz",
+                "M_NE_tau_z", "M_S_F_yz", "M_NE_tau_y", "M_TE_tau_y", "M_S_tau_x",
+                "M_S_tau_z", "M_NE_F_xy", "M_NE_F_xz", "M_S_tau_y"]
+    assert sorted(table_24) == sorted(feature_set("WPB"))
+    hri = FEATURE_SETS(("H", "R"))
+    assert hri["TSB"] == ["M_EH_tau", "M_ER_tau", "M_TE_tau", "M_NE_tau", "M_S_tau"]
+    assert "M_ER_F_yz" in hri["FPB"]
+    assert len(all_feature_names()) == 40 == len(set(all_feature_names()))
+
+
+def test_feature_set_errors():
+    with pytest.raises(ValueError, match="unknown"):
+        feature_set("XYZ")
+    with pytest.raises(ValueError, match="partner"):
+        feature_set("WPB", partners=("E", "E"))
+    with pytest.raises(ValueError, match="partner"):
+        feature_set("WPB", partners="ES")

@@ -1,0 +1,248 @@
+# Chapter 3 (pHRI): twin of the training experiments (TS1-TS16 x 2, Table 3.1), the same
+# torque/segmentation/feature stages, the WH/CD/CP random forest (24/8 trial split), then
+# the validation experiments (ES1-ES3 x C1-C3 x 2) with that forest running online in C3.
+
+from hapsal.twin.hri import training_plan, validation_plan
+
+HRI_TRAIN_PLAN = training_plan(config["twin_hri"])
+HRI_VALID_PLAN = validation_plan(config["twin_hri"])
+HRI_TRAIN_TRIALS = [t for t, _ in HRI_TRAIN_PLAN]
+HRI_VALID_TRIALS = [t for t, _, _ in HRI_VALID_PLAN]
+HRI_TRAIN_SUBJECTS = subjects("hri", experiment="training")
+HRI_VALID_SUBJECTS = subjects("hri", experiment="validation")
+HRI_RATE = config["twin_hri"]["sample_rate_hz"]
+
+
+def _sim_outputs(trials):
+    return {
+        kind: expand(f"raw/hri/{{{{subject}}}}/{{trial}}.{ext}", trial=trials)
+        for kind, ext in (("parquet", "parquet"), ("sidecar", "json"), ("truth", "truth.csv"))
+    }
+
+
+rule simulate_hri_training:
+    output:
+        **_sim_outputs(HRI_TRAIN_TRIALS),
+    wildcard_constraints:
+        subject="|".join(subjects("hri", "training", "simulated")) or "NO_SUBJECT",
+    params:
+        cfg=lambda w: section("twin_hri"),
+        seed=lambda w: seed_of(w.subject),
+    log:
+        "results/logs/simulate_hri_training/{subject}.log",
+    benchmark:
+        "results/benchmarks/simulate_hri_training/{subject}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=20,
+    shell:
+        "{HAPSAL} simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
+        " --seed {params.seed} --experiment training"
+        " --out-dir raw/hri/{wildcards.subject} > {log} 2>&1"
+
+
+rule simulate_hri_validation:
+    input:
+        model="results/hri/classification/WPB_rf/model.pkl",
+    output:
+        **_sim_outputs(HRI_VALID_TRIALS),
+    wildcard_constraints:
+        subject="|".join(subjects("hri", "validation", "simulated")) or "NO_SUBJECT",
+    params:
+        cfg=lambda w: section("twin_hri"),
+        seed=lambda w: seed_of(w.subject),
+    log:
+        "results/logs/simulate_hri_validation/{subject}.log",
+    benchmark:
+        "results/benchmarks/simulate_hri_validation/{subject}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
+    shell:
+        "{HAPSAL} simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
+        " --seed {params.seed} --experiment validation --model {input.model}"
+        " --out-dir raw/hri/{wildcards.subject} > {log} 2>&1"
+
+
+rule torque_hri:
+    input:
+        raw=lambda w: [raw_trial("hri", w.subject, t) for t in HRI_TRAIN_TRIALS],
+    output:
+        table=expand("results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS),
+        sidecar=expand("results/hri/torque/{{subject}}/{trial}.json", trial=HRI_TRAIN_TRIALS),
+    params:
+        cfg=lambda w: section("io"),
+    log:
+        "results/logs/torque_hri/{subject}.log",
+    benchmark:
+        "results/benchmarks/torque_hri/{subject}.tsv"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "{HAPSAL} torque --study hri --params-json {params.cfg:q}"
+        " --inputs {input.raw} --outputs {output.table} > {log} 2>&1"
+
+
+rule segment_hri:
+    input:
+        table=expand("results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS),
+    output:
+        segments=expand("results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS),
+    params:
+        cfg=lambda w: section("segmentation"),
+        annotations=lambda w: (
+            f"--annotation-dir {annotation_dir(w.subject, 'hri')}"
+            if annotation_dir(w.subject, "hri")
+            else ""
+        ),
+    log:
+        "results/logs/segment_hri/{subject}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "{HAPSAL} segment --study hri --params-json {params.cfg:q} {params.annotations}"
+        " --inputs {input.table} --outputs {output.segments} > {log} 2>&1"
+
+
+rule segmentation_agreement_hri:
+    input:
+        table=expand(
+            "results/hri/torque/{subject}/{trial}.parquet",
+            subject=subjects("hri", "training", "simulated"),
+            trial=HRI_TRAIN_TRIALS,
+        ),
+        segments=expand(
+            "results/hri/segments/{subject}/{trial}.csv",
+            subject=subjects("hri", "training", "simulated"),
+            trial=HRI_TRAIN_TRIALS,
+        ),
+        truth=expand(
+            "raw/hri/{subject}/{trial}.truth.csv",
+            subject=subjects("hri", "training", "simulated"),
+            trial=HRI_TRAIN_TRIALS,
+        ),
+    output:
+        csv="results/tables/segmentation_agreement_hri.csv",
+        md="results/tables/segmentation_agreement_hri.md",
+    params:
+        classes=" ".join(config["classification"]["hri"]["classes"]),
+    log:
+        "results/logs/segmentation_agreement_hri.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "{HAPSAL} agreement --torque {input.table} --segments {input.segments}"
+        " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"
+
+
+rule features_hri:
+    input:
+        table=expand("results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS),
+        segments=expand("results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS),
+    output:
+        features="results/hri/features/{subject}.parquet",
+    params:
+        cfg=lambda w: section("features"),
+    log:
+        "results/logs/features_hri/{subject}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "{HAPSAL} features --study hri --params-json {params.cfg:q} --torque {input.table}"
+        " --segments {input.segments} --out {output.features} > {log} 2>&1"
+
+
+rule dataset_hri:
+    input:
+        expand("results/hri/features/{subject}.parquet", subject=HRI_TRAIN_SUBJECTS),
+    output:
+        "results/hri/dataset.parquet",
+    log:
+        "results/logs/dataset_hri.log",
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    shell:
+        "{HAPSAL} dataset --inputs {input} --source-rate-hz {HRI_RATE}"
+        " --out {output} > {log} 2>&1"
+
+
+rule train_rf_hri:
+    input:
+        "results/hri/dataset.parquet",
+    output:
+        run_files("results/hri/classification/WPB_rf", extra=["mdi.csv", "model.pkl"]),
+    params:
+        cfg=lambda w: section("classification"),
+    log:
+        "results/logs/train_rf_hri.log",
+    benchmark:
+        "results/benchmarks/train_rf_hri/WPB.tsv"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=20,
+    shell:
+        "{HAPSAL} train-eval --study hri --params-json {params.cfg:q} --dataset {input}"
+        " --feature-set WPB --model rf --save-model"
+        " --out-dir results/hri/classification/WPB_rf > {log} 2>&1"
+
+
+rule compare_hri:
+    input:
+        "results/hri/classification/WPB_rf/predictions.parquet",
+    output:
+        ci="results/hri/compare/ci.csv",
+        mcnemar="results/hri/compare/mcnemar.csv",
+    params:
+        cfg=lambda w: section("classification"),
+    log:
+        "results/logs/compare_hri.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "{HAPSAL} compare --params-json {params.cfg:q} --names WPB_rf --predictions {input}"
+        " --out-dir results/hri/compare > {log} 2>&1"
+
+
+rule task_metrics_hri:
+    input:
+        expand("raw/hri/{{subject}}/{trial}.parquet", trial=HRI_VALID_TRIALS),
+    output:
+        "results/hri/task_metrics/{subject}.csv",
+    params:
+        cfg=lambda w: section("twin_hri"),
+    log:
+        "results/logs/task_metrics_hri/{subject}.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    shell:
+        "{HAPSAL} task-metrics --params-json {params.cfg:q} --inputs {input}"
+        " --out {output} > {log} 2>&1"
+
+
+def chapter3_targets():
+    if not HRI_TRAIN_SUBJECTS:
+        return []
+    targets = [
+        "results/tables/segmentation_agreement_hri.csv",
+        "results/hri/compare/ci.csv",
+    ]
+    if HRI_VALID_SUBJECTS:
+        targets += ["results/tables/anova_hri.csv"]
+    return targets + chapter3_figures()

@@ -1,0 +1,59 @@
+# Paper comparison, manifest of every result file, and the self-contained HTML report
+# (`snakemake --report results/report.html`).
+
+
+rule paper_comparison:
+    input:
+        reference=config["paper_reference"],
+        hhi=["results/tables/classification_hhi.csv"] if stage_on("chapter2") else [],
+        hri=(
+            ["results/hri/compare/ci.csv", "results/tables/tukey_hri.csv"]
+            if chapter3_targets()
+            else []
+        ),
+    output:
+        report("results/paper_comparison.md", caption="../report/comparison.rst", category="0. Summary"),
+    log:
+        "results/logs/paper_comparison.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    shell:
+        "{HAPSAL} paper-comparison --reference {input.reference} --results results"
+        " --out {output} > {log} 2>&1"
+
+
+rule manifest:
+    input:
+        [t for t in all_targets_without_report()] + ["results/paper_comparison.md"],
+    output:
+        "results/MANIFEST.tsv",
+    log:
+        "results/logs/manifest.log",
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    shell:
+        "{HAPSAL} manifest --results results --snakemake-dir .snakemake --out {output}"
+        " > {log} 2>&1"
+
+
+def all_targets_without_report():
+    targets = []
+    if HHI_SUBJECTS:
+        targets += expand(
+            "results/hhi/torque/{subject}/{trial}.parquet",
+            subject=HHI_SUBJECTS,
+            trial=HHI_TRIALS,
+        )
+        if stage_on("chapter2"):
+            targets += chapter2_targets()
+    if stage_on("chapter3"):
+        targets += chapter3_targets()
+    return targets
+
+
+def report_targets():
+    return ["results/paper_comparison.md", "results/MANIFEST.tsv"]

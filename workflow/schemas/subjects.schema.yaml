@@ -1,0 +1,28 @@
+$schema: "http://json-schema.org/draft-07/schema#"
+description: >
+  Subject sheet (config/subjects.tsv), one row per subject. A simulated subject needs a
+  seed; a recorded one needs the folder holding its trials (docs/data_formats.md).
+type: object
+required: [subject, study, experiment, source, seed, path]
+properties:
+  subject:
+    type: string
+    pattern: "^[A-Za-z0-9_-]+$"
+    description: unique id, also the folder name under raw/<study>/
+  study:
+    type: string
+    enum: [hhi, hri]
+  experiment:
+    type: string
+    enum: [main, training, validation]
+    description: "hhi: main; hri: training (Table 3.1) or validation (C1-C3)"
+  source:
+    type: string
+    enum: [simulated, recorded]
+  seed:
+    type: string
+    pattern: "^([0-9]+)?$"
+    description: integer seed of the twin (simulated subjects)
+  path:
+    type: string
+    description: folder of the recorded trials (recorded subjects)
