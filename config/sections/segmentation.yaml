@@ -22,7 +22,7 @@ segmentation:
   hri:
     smoothing_s: 0.2
     wh_speed_threshold_m_s: 0.02  # WH: planar (x, y) speed above this, neither CD nor CP
-    direction_min_speed_m_s: 0.02 # motion direction defined above this speed, carried through stops
+    direction_min_speed_m_s: 0.05 # motion direction defined above this speed, carried through stops
     cd_force_threshold_N: 3.0     # CD: opposing lateral (perpendicular to motion) H/R forces
     cp_force_threshold_N: 5.0     # CP: opposing H/R forces along the motion (one partner brakes)
     cp_after_peak_fraction: 0.9   # CP only after the speed first reached this share of its peak; null = anywhere

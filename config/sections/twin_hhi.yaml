@@ -95,31 +95,37 @@ twin_hhi:
 
   agents:
     max_force_n: 40.0             # impedance force saturation per hand
-    max_wrist_torque_nm: 1.5
+    max_wrist_torque_nm: 2.5
     tremor_cutoff_hz: 4.0         # low-pass of the physiological force noise
-    quiet_speed_m_s: 0.02         # object counts as quiet below these speeds
-    quiet_rate_rad_s: 0.1
+    quiet_speed_m_s: 0.025        # object counts as quiet below these (low-passed) speeds
+    quiet_rate_rad_s: 0.12
+    quiet_filter_s: 0.25          # time constant of the perceived (mean-square) speed
     settle_dwell_s: 0.25          # quiet time before the next primitive is started
     reaction_jitter_s: 0.05       # per-start sd around the dyad's reaction time
     speed_jitter: 0.05            # per-primitive sd of the speed factor
-    experimenter:                 # '-' hold rule
-      min_hold_s: 2.0
+    hold:                         # '-' hold rule (the experimenter's holds in Table 2.1)
+      min_hold_s: 4.5      # when the partner never pushed during the hold
       partner_quiet_force_n: 3.0
       partner_quiet_torque_nm: 0.3
       partner_quiet_dwell_s: 0.6
+      partner_active_force_n: 6.0     # the partner counts as having pushed against the hold
+      partner_active_torque_nm: 0.8   # after this much effort for partner_active_time_s
+      partner_active_time_s: 0.3
     subject:                      # yielding (Section 2.1.4)
       yield_error_m: 0.025
       yield_error_rad: 0.08
       follow_stiffness_factor: 0.3
       follow_time_constant_s: 0.15
+      follow_rot_time_constant_s: 0.3
+      follow_velocity_time_constant_s: 0.25   # follower's perception of the lead velocity
 
   # Per-dyad parameters: truncated normal {mean, sd, min, max}, drawn from the subject seed.
   dyad:
     experimenter:
       stiffness_n_per_m: {mean: 700.0, sd: 50.0, min: 500.0, max: 900.0}
       damping_ns_per_m: {mean: 45.0, sd: 4.0, min: 30.0, max: 60.0}
-      rot_stiffness_nm_per_rad: {mean: 4.0, sd: 0.4, min: 2.5, max: 6.0}
-      rot_damping_nms_per_rad: {mean: 0.25, sd: 0.03, min: 0.15, max: 0.4}
+      rot_stiffness_nm_per_rad: {mean: 12.0, sd: 1.0, min: 8.0, max: 16.0}
+      rot_damping_nms_per_rad: {mean: 0.9, sd: 0.08, min: 0.6, max: 1.3}
       reaction_time_s: {mean: 0.25, sd: 0.03, min: 0.15, max: 0.4}
       speed_factor: {mean: 1.0, sd: 0.05, min: 0.85, max: 1.15}
       force_noise_n: {mean: 0.25, sd: 0.05, min: 0.05, max: 0.5}
@@ -129,8 +135,8 @@ twin_hhi:
     subject:
       stiffness_n_per_m: {mean: 400.0, sd: 70.0, min: 250.0, max: 600.0}
       damping_ns_per_m: {mean: 35.0, sd: 6.0, min: 20.0, max: 55.0}
-      rot_stiffness_nm_per_rad: {mean: 3.0, sd: 0.6, min: 1.5, max: 5.0}
-      rot_damping_nms_per_rad: {mean: 0.2, sd: 0.04, min: 0.1, max: 0.35}
+      rot_stiffness_nm_per_rad: {mean: 8.0, sd: 1.5, min: 4.0, max: 12.0}
+      rot_damping_nms_per_rad: {mean: 0.6, sd: 0.1, min: 0.3, max: 1.0}
       reaction_time_s: {mean: 0.35, sd: 0.08, min: 0.15, max: 0.7}
       speed_factor: {mean: 1.0, sd: 0.12, min: 0.7, max: 1.4}
       force_noise_n: {mean: 0.3, sd: 0.1, min: 0.05, max: 0.8}

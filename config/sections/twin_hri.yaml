@@ -36,6 +36,8 @@ twin_hri:
       F: [0.53, -0.06]
     boundary_radius_m: 0.658     # virtual circular task boundary (B and E lie on it)
     target_tolerance_m: 0.02     # object "at the target" (screen rectangle turns green)
+  switch_timeout_s: 10.0         # show the final target anyway if the progress is never reached
+  task_threshold_frac: 0.02      # t_i/t_f: |V| above 2% of the trial's max (3.2.2.1.1)
   park_wait_s: 2.0               # stay at the target 2 s, then the trial ends (3.2.1.2)
   controller:
     K_A: 0.0167                  # admittance gain, m/(N s)   (3.2)
@@ -43,7 +45,7 @@ twin_hri:
     motion_tau_s: 0.03           # UR5 motion-controller lag V_REF -> V (first order)
     n: 30                        # target-estimation buffer
     theta_thr: 0.08              # rad
-    estimator_min_force_N: 2.0   # human forces below this are not used for the direction
+    estimator_min_force_N: 5.0   # human forces below this are not used for the direction (assumption)
     d_t: 0.08                    # m
     d_s: 0.04                    # m
     xi: 125.0                    # N/m
@@ -89,7 +91,6 @@ twin_hri:
       TS14: {robot: B, human: [E, C], switch_progress: 0.4}
       TS15: {robot: E, human: [B, E], switch_progress: 0.4}
       TS16: {robot: B, human: [E, B], switch_progress: 0.4}
-    switch_timeout_s: 10.0       # show the final target anyway if the progress is never reached
   validation:
     repetitions: 2
     order_seed: 3202

@@ -152,18 +152,18 @@ def cmd_segment(args: argparse.Namespace) -> None:
 
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
-    from hapsal.segmentation.auto import load_annotation, segment_trial
+    from hapsal.segmentation.auto import expected_sequence, load_annotation, segment_trial
 
     cfg = _section(args, "segmentation")
-    expected_by_scenario = cfg["expected"][args.study]
     for torque_path, out_path in _pairs(args.inputs, args.outputs):
         meta = _read_json(Path(torque_path).with_suffix(".json"))
-        scenario = meta["scenario"]
-        if scenario not in expected_by_scenario:
+        try:
+            expected = expected_sequence(args.study, meta["scenario"])
+        except (KeyError, ValueError) as exc:
             raise CliError(
-                f"{torque_path}: scenario '{scenario}' is not a {args.study} scenario "
-                f"(known: {', '.join(expected_by_scenario)}). Fix: correct the sidecar."
-            )
+                f"{torque_path}: scenario '{meta['scenario']}' is not a {args.study} scenario "
+                f"({exc}). Fix: correct 'scenario' in the trial's sidecar."
+            ) from None
         annotation = None
         if args.annotation_dir:
             cand = Path(args.annotation_dir) / f"{meta['trial']}.annotation.csv"
@@ -174,7 +174,7 @@ def cmd_segment(args: argparse.Namespace) -> None:
             inputs = [torque_path, annotation]
         else:
             table = pd.read_parquet(torque_path)
-            seg = segment_trial(table, expected_by_scenario[scenario], cfg, study=args.study)
+            seg = segment_trial(table, expected, cfg, study=args.study)
             inputs = [torque_path]
         write_csv(seg, out_path)
         write_provenance(out_path, inputs, cfg, "segment")
@@ -361,17 +361,22 @@ def cmd_task_metrics(args: argparse.Namespace) -> None:
     from hapsal.hri.task_metrics import task_metrics
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
+    from hapsal.torque.summation import sensor_to_object
 
     cfg = _section(args, "twin_hri")
     rows = []
     for path in args.inputs:
         meta = _read_json(_sidecar_of(path))
         t = pd.read_parquet(path)
+        geo = meta["sensors"]["H"]
+        # The human force in the object (= robot base, translation only) frame.
+        F_H, _, _ = sensor_to_object(
+            t[["H_Fx", "H_Fy", "H_Fz"]].to_numpy(), t[["H_Tx", "H_Ty", "H_Tz"]].to_numpy(),
+            geo["position_m"], geo["rotation_sensor_to_object"],
+        )
         m = task_metrics(
-            t["time"].to_numpy(),
-            t[["vel_x", "vel_y"]].to_numpy() if "vel_x" in t else None,
-            t[["H_Fx", "H_Fy", "H_Fz"]].to_numpy(),
-            threshold_frac=cfg.get("task_threshold_frac", 0.02),
+            t["time"].to_numpy(), None, F_H,
+            threshold_frac=cfg["task_threshold_frac"],
             pos=t[["pos_x", "pos_y"]].to_numpy(),
         )
         rows.append({
@@ -379,7 +384,7 @@ def cmd_task_metrics(args: argparse.Namespace) -> None:
             "scenario": meta["scenario"], "condition": meta["condition"], **m,
         })
     write_csv(pd.DataFrame(rows), args.out)
-    write_provenance(args.out, args.inputs, {}, "task_metrics")
+    write_provenance(args.out, args.inputs, cfg, "task_metrics")
 
 
 def cmd_anova(args: argparse.Namespace) -> None:

@@ -2,6 +2,26 @@
 # (`snakemake --report results/report.html`).
 
 
+def all_targets_without_report():
+    targets = []
+    if HHI_SUBJECTS:
+        targets += expand(
+            "results/hhi/torque/{subject}/{trial}.parquet",
+            subject=HHI_SUBJECTS,
+            trial=HHI_TRIALS,
+        )
+        if stage_on("chapter2"):
+            targets += chapter2_targets()
+    if stage_on("chapter3"):
+        targets += chapter3_targets()
+    return targets
+
+
+def report_targets():
+    return ["results/paper_comparison.md", "results/MANIFEST.tsv"]
+
+
+
 rule paper_comparison:
     input:
         reference=config["paper_reference"],
@@ -40,20 +60,3 @@ rule manifest:
         " > {log} 2>&1"
 
 
-def all_targets_without_report():
-    targets = []
-    if HHI_SUBJECTS:
-        targets += expand(
-            "results/hhi/torque/{subject}/{trial}.parquet",
-            subject=HHI_SUBJECTS,
-            trial=HHI_TRIALS,
-        )
-        if stage_on("chapter2"):
-            targets += chapter2_targets()
-    if stage_on("chapter3"):
-        targets += chapter3_targets()
-    return targets
-
-
-def report_targets():
-    return ["results/paper_comparison.md", "results/MANIFEST.tsv"]

@@ -1,4 +1,4 @@
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   hapsal workflow configuration. Core keys are defined here; each stage's section has its
   own schema in sections/ (all are applied). A wrong value stops the run with a message

@@ -1,4 +1,4 @@
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: >
   Subject sheet (config/subjects.tsv), one row per subject. A simulated subject needs a
   seed; a recorded one needs the folder holding its trials (docs/data_formats.md).

@@ -72,7 +72,7 @@ def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | 
         level = 0
         for i, sc in enumerate(scenarios):
             sig = tukey[(tukey["scenario"] == sc) & (tukey["metric"] == m)
-                        & (tukey["p-tukey"] < alpha)]
+                        & (tukey["p_tukey"] < alpha)]
             for row in sig.itertuples():
                 a, b = conditions.index(row.A), conditions.index(row.B)
                 xa = i + (a - (len(conditions) - 1) / 2) * width

@@ -156,6 +156,16 @@ class FastForest:
         return float(np.mean(self.predict(X) == rf.predict(X)))
 
 
+class _SklearnOne:
+    """Any fitted estimator, one row at a time (fallback for non-forest models)."""
+
+    def __init__(self, model) -> None:
+        self.model = model
+
+    def predict_one(self, x: np.ndarray) -> Hashable:
+        return self.model.predict(np.asarray(x, float).reshape(1, -1))[0]
+
+
 def _default_features() -> Callable[..., np.ndarray]:
     from hapsal.features.metrics import online_plane_features  # owned by the features stage
 
@@ -181,6 +191,40 @@ class OnlineClassifier:
         self.feature_index = None if feature_index is None else np.asarray(feature_index)
         self.nan_value = nan_value
         self.voter = VotingBuffer(window, hop)
+
+    @classmethod
+    def from_bundle(cls, bundle: dict, cfg: dict | None = None, backend: str = "onnx",
+                    partners: tuple[str, str] = ("H", "R")) -> OnlineClassifier:
+        """Build from a training bundle ``{"model", "features", "classes"}`` (cli train_eval).
+
+        ``features`` (the model's column names) must be plane-based (WPB) names; they are
+        mapped onto :func:`online_plane_features`' order.  ``backend``: ``"onnx"``
+        (:class:`FastForest`) or ``"numpy"`` (:class:`NumpyForest`) for random forests; any
+        other fitted estimator is wrapped with a one-row ``predict`` (slow).  The voting
+        window/hop come from ``cfg["controller"]`` (twin_hri section) when given.
+        """
+        from hapsal.features.sets import plane_based_names
+
+        if not isinstance(bundle, dict) or "model" not in bundle or "features" not in bundle:
+            raise ValueError("OnlineClassifier.from_bundle: bundle must be a dict with 'model' "
+                             "and 'features' (written by `hapsal train-eval --save-model`)")
+        names = plane_based_names(tuple(partners))
+        missing = [f for f in bundle["features"] if f not in names]
+        if missing:
+            raise ValueError(f"OnlineClassifier.from_bundle: features {missing[:5]} are not "
+                             "plane-based (WPB) metrics; the online loop computes only the 30 "
+                             "WPB features -- train the C3 model on the WPB set")
+        index = np.array([names.index(f) for f in bundle["features"]])
+        model = bundle["model"]
+        if hasattr(model, "estimators_") and hasattr(model, "classes_"):
+            fast = FastForest(model) if backend == "onnx" else NumpyForest(model)
+        else:
+            fast = _SklearnOne(model)
+        ctl = {}
+        if cfg is not None:
+            ctl = (cfg.get("twin_hri", cfg)).get("controller", {})
+        return cls(fast, window=int(ctl.get("vote_window", 20)),
+                   hop=int(ctl.get("vote_hop", 10)), feature_index=index)
 
     def reset(self) -> None:
         """Deactivate: forget the voting history (processed prediction back to None)."""

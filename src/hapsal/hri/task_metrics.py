@@ -33,10 +33,19 @@ def _trapz(y: np.ndarray, t: np.ndarray) -> float:
     return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
 
 
-def task_metrics(time: np.ndarray, V: np.ndarray, F_H: np.ndarray, threshold_frac: float = 0.02,
-                 park_wait_s: float | None = None) -> dict[str, float]:
-    """``{V_AVE [m/s], F_H_AVE [N], P_AVE [W], TCT [s], t_i, t_f}`` of one trial (3.2.2.1.1)."""
+def task_metrics(time: np.ndarray, V: np.ndarray | None, F_H: np.ndarray,
+                 threshold_frac: float = 0.02, park_wait_s: float | None = None,
+                 pos: np.ndarray | None = None) -> dict[str, float]:
+    """``{V_AVE [m/s], F_H_AVE [N], P_AVE [W], TCT [s], t_i, t_f}`` of one trial (3.2.2.1.1).
+
+    ``V=None``: the velocity is the central-difference derivative of ``pos`` (n, 2|3)
+    (``numpy.gradient`` against ``time``), as for the raw pHRI table, which logs positions.
+    """
     t = np.asarray(time, float)
+    if V is None:
+        if pos is None:
+            raise ValueError("task_metrics: give V or pos (object positions) to derive it")
+        V = np.gradient(np.asarray(pos, float), t, axis=0)
     V = np.asarray(V, float)
     F_H = np.asarray(F_H, float)
     if V.ndim != 2 or V.shape[1] not in (2, 3) or V.shape[0] != t.size:

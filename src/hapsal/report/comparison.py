@@ -148,11 +148,11 @@ def _pair(tukey: pd.DataFrame, metric: str, scenario: str, a: str, b: str):
     m = t[(t["A"] == a) & (t["B"] == b)]
     if len(m):
         r = m.iloc[0]
-        return float(r["diff"]), float(r["p-tukey"])
+        return float(r["diff"]), float(r["p_tukey"])
     m = t[(t["A"] == b) & (t["B"] == a)]
     if len(m):
         r = m.iloc[0]
-        return -float(r["diff"]), float(r["p-tukey"])
+        return -float(r["diff"]), float(r["p_tukey"])
     return None
 
 

@@ -275,15 +275,19 @@ def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
     ``o_lat`` likewise with ``n``.
 
     * CD (direction conflict): ``o_lat > cd_force_threshold_N`` and ``o_lat >= o_par`` -- each
-      partner pulls the object sideways towards its own target.
-    * CP (parking conflict): ``o_par > cp_force_threshold_N`` and ``o_par > o_lat`` -- one
-      partner brakes (or holds at its parking spot) while the other drives on -- and only after
+      partner pulls the object sideways towards its own target. When the scenario does not
+      expect CP, any opposition counts: ``hypot(o_par, o_lat) > cd_force_threshold_N`` (a
+      stalled stand-off has anti-parallel forces whose split into o_par/o_lat is arbitrary).
+    * CP (parking conflict): ``o_par > cp_force_threshold_N`` (and ``o_par > o_lat`` when CD is
+      expected too) -- one partner brakes (or holds at its parking spot) while the other drives
+      on -- and only after
       the object first reached ``cp_after_peak_fraction`` of its peak speed ("near the end";
       null disables) and, if ``cp_window_before_stop_s`` is set, only within that time before the
       final stop (last time the speed exceeds ``stop_speed_m_s``). The weaker along-motion
       opposition of a lagging partner during harmonious motion (Section 3.2.2.1.1) stays below
       the threshold.
-    * WH: speed > ``wh_speed_threshold_m_s`` and neither CD nor CP.
+    * WH: speed > ``wh_speed_threshold_m_s`` and not CD / CP (only the conflict kinds that
+      occur in ``expected`` are excluded).
     """
     cols = ["time", "pos_x", "pos_y", "F_H_x", "F_H_y", "F_R_x", "F_R_y"]
     _require_columns(table, cols, "pHRI segmentation")
@@ -306,8 +310,13 @@ def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
     o_par = _opposition((f_h * u).sum(1), (f_r * u).sum(1))
     o_lat = _opposition((f_h * nrm).sum(1), (f_r * nrm).sum(1))
 
-    cd = (o_lat > cfg["cd_force_threshold_N"]) & (o_lat >= o_par)
-    cp = (o_par > cfg["cp_force_threshold_N"]) & (o_par > o_lat)
+    both = "CD" in expected and "CP" in expected
+    if both:  # the dominant opposition axis decides between the two conflicts
+        cd = (o_lat > cfg["cd_force_threshold_N"]) & (o_lat >= o_par)
+        cp = (o_par > cfg["cp_force_threshold_N"]) & (o_par > o_lat)
+    else:  # a stand-off with anti-parallel forces is the one conflict the scenario can produce
+        cd = np.hypot(o_par, o_lat) > cfg["cd_force_threshold_N"]
+        cp = o_par > cfg["cp_force_threshold_N"]
     frac = cfg["cp_after_peak_fraction"]
     if frac is not None and speed.max() > 0:
         t_peak = time[int(np.argmax(speed >= float(frac) * speed.max()))]
@@ -317,7 +326,13 @@ def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
         going = np.flatnonzero(speed > cfg["stop_speed_m_s"])
         t_stop = time[going[-1]] if going.size else time[-1]
         cp &= time >= t_stop - float(window)
-    wh = (speed > cfg["wh_speed_threshold_m_s"]) & ~cd & ~cp
+    # Only conflicts the scenario can produce interrupt harmony (the annotator knows the
+    # scenario, Table 3.1): a lagging partner's opposition in TS1 is not a parking conflict.
+    wh = speed > cfg["wh_speed_threshold_m_s"]
+    if "CD" in expected:
+        wh &= ~cd
+    if "CP" in expected:
+        wh &= ~cp
     return {"WH": wh, "CD": cd, "CP": cp}
 
 

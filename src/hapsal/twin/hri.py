@@ -41,6 +41,14 @@ the online classifier (features of the current wrenches, raw prediction per samp
 and scales ``F_ATT`` linearly to zero over ``fatt_ramp_s``; after a CD the target is
 re-estimated (fresh buffer, once the ramp has ended); after a CP it stays a follower.
 
+Controller log (``ctrl_*``, robot outputs only): ``ctrl_vref_*`` the V_REF command issued at the
+sample (admittance of this sample's ``F_T``), ``ctrl_fatt_*`` the (scaled) ``F_ATT`` used,
+``ctrl_mode`` 0 follower / 1 proactive, ``ctrl_target_*`` the APF target with
+``ctrl_target_valid`` = 1 while ``F_ATT`` uses it (also during the ramp-down; 0 and zeros
+otherwise), ``ctrl_raw_pred`` / ``ctrl_proc_pred`` 0 None, 1 WH, 2 CD, 3 CP (the processed code
+is logged on the decision sample, then 0 while the classifier is inactive).  The classifier
+starts on the sample after the target estimate.
+
 Ground truth (written separately, never into a signal) comes from the agents' intentions
 only, per sample: the robot's *active* target (None while a follower with ``F_ATT`` fully
 ramped out) versus the human's current target (which changes when the human re-plans):
@@ -322,11 +330,9 @@ def behaviour_segments(time: np.ndarray, codes: np.ndarray, dt: float) -> pd.Dat
         return pd.DataFrame({"t_start": [], "t_end": [], "behaviour": []})
     cut = np.flatnonzero(np.diff(codes)) + 1
     starts = np.r_[0, cut]
-    ends = np.r_[cut, codes.size]
     t_end = np.r_[time[cut], time[-1] + dt]
     return pd.DataFrame({"t_start": time[starts].astype(float), "t_end": t_end.astype(float),
-                         "behaviour": [names[int(c)] for c in codes[starts]]}).iloc[
-        : len(ends)].reset_index(drop=True)
+                         "behaviour": [names[int(c)] for c in codes[starts]]})
 
 
 def _simulate(cfg, subj, human_names, switch_progress, robot, seed, online_classifier=None):
@@ -361,8 +367,9 @@ def _simulate(cfg, subj, human_names, switch_progress, robot, seed, online_class
     rng = np.random.default_rng(seed)
 
     htargets = [_target_xy(cfg, h) for h in human_names]
-    human = _Human(cfg, subj, start, htargets, switch_progress,
-                   float(cfg["training"].get("switch_timeout_s", 10.0)), rng, n_max, dt, K_A)
+    # legacy configs kept switch_timeout_s under training
+    timeout = float(cfg.get("switch_timeout_s", cfg["training"].get("switch_timeout_s", 10.0)))
+    human = _Human(cfg, subj, start, htargets, switch_progress, timeout, rng, n_max, dt, K_A)
     sn_F = float(sens["noise_force_N"])
     sn_T = float(sens["noise_torque_Nm"])
     sensor_noise = rng.standard_normal((n_max, 4, 3)) * np.array([sn_F, sn_T, sn_F, sn_T])[:, None]

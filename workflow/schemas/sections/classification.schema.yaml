@@ -1,5 +1,5 @@
 # JSON Schema (YAML) for config/sections/classification.yaml (hapsal.classification).
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: "Classifiers, train/test protocol, decimation and bootstrap (Sections 2.4.2, 2.5, 3.2.1.3)."
 type: object
 required: [classification]

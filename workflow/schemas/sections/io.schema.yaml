@@ -1,5 +1,5 @@
 # JSON Schema (YAML) for config/sections/io.yaml -- raw-data import (hapsal.io).
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: "Raw-data import: column map, declared units, validation policy (hapsal.io)."
 type: object
 required: [io]

@@ -1,6 +1,6 @@
 # JSON Schema (YAML) for config/sections/segmentation.yaml -- automatic segmentation
 # (hapsal.segmentation.auto; Section 2.1.5 pHHI, Section 3.2.1.3 pHRI).
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: "Automatic behaviour segmentation thresholds and windows, per study."
 type: object
 required: [segmentation]

@@ -1,6 +1,6 @@
 # JSON Schema (YAML) for config/sections/statistics.yaml -- ANOVA / Tukey (hapsal.statistics.anova;
 # Section 3.2.2.1.1).
-$schema: "http://json-schema.org/draft-07/schema#"
+$schema: "https://json-schema.org/draft/2020-12/schema"
 description: "One-way ANOVA with Tukey post-hoc tests and optional repeated-measures ANOVA."
 type: object
 required: [statistics]

@@ -1,0 +1,167 @@
+"""pHRI digital twin (Chapter 3): sanity of the dynamics, conditions, plans, determinism."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from hapsal.hri.online import OnlineClassifier
+from hapsal.twin import hri
+
+CFG = yaml.safe_load((Path(__file__).resolve().parents[1] / "config/sections/twin_hri.yaml")
+                     .read_text())["twin_hri"]
+B = np.array(CFG["geometry"]["targets"]["B"])
+E = np.array(CFG["geometry"]["targets"]["E"])
+SUBJ = hri.draw_subject(CFG, 7)
+
+
+def _object_frame(trial, partner):
+    """Object-frame force and total torque about the origin, as the torque stage does."""
+    s = trial.meta["sensors"][partner]
+    R, r = np.array(s["rotation_sensor_to_object"]), np.array(s["position_m"])
+    d = trial.data
+    F = d[[f"{partner}_F{a}" for a in "xyz"]].to_numpy() @ R.T
+    tau = d[[f"{partner}_T{a}" for a in "xyz"]].to_numpy() @ R.T + np.cross(r, F)
+    return F, tau
+
+
+class _Const:
+    def __init__(self, label):
+        self.label = label
+
+    def predict_one(self, x):
+        return self.label
+
+
+def test_c1_es1_human_reaches_b_and_parks():
+    tr = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C1", "V01", "S07", seed=11)
+    d = tr.data
+    assert tuple(d.columns) == hri.DATA_COLUMNS
+    assert tr.meta["parked"] and tr.meta["study"] == "hri" and tr.meta["condition"] == "C1"
+    tail = d[d.time >= d.time.iloc[-1] - CFG["park_wait_s"] + 0.02]
+    dist = np.hypot(tail.pos_x - B[0], tail.pos_y - B[1])
+    assert dist.max() < CFG["geometry"]["target_tolerance_m"]
+    assert (d.ctrl_mode == 0).all() and (d.ctrl_fatt_x == 0).all() and (d.ctrl_raw_pred == 0).all()
+    assert list(tr.truth.behaviour) == ["WH"]
+    # follower: V_REF is the admittance of the human force alone, so it points like F_H
+    F_H, _ = _object_frame(tr, "H")
+    moving = np.hypot(d.ctrl_vref_x, d.ctrl_vref_y) > 0.05
+    cos = (F_H[moving, 0] * d.ctrl_vref_x[moving] + F_H[moving, 1] * d.ctrl_vref_y[moving])
+    assert np.mean(cos > 0) > 0.95
+
+
+def test_c2_es2_opposing_forces_along_y_after_switch():
+    tr = hri.simulate_validation_trial(CFG, SUBJ, "ES2", "C2", "V02", "S07", seed=12)
+    d = tr.data
+    t_sw = tr.meta["events"]["target_switch_s"]
+    assert t_sw is not None and tr.meta["parked"]
+    assert np.hypot(d.pos_x.iloc[-1] - E[0], d.pos_y.iloc[-1] - E[1]) < 0.02
+    F_H, _ = _object_frame(tr, "H")
+    F_R, _ = _object_frame(tr, "R")
+    after = (d.time > t_sw + 1.0).to_numpy()
+    assert F_H[after, 1].mean() < -3.0     # the human pulls towards E (negative y)
+    assert F_R[after, 1].mean() > 3.0      # the robot, still driven towards B, resists
+    assert (d.ctrl_fatt_y[after] > 0).mean() > 0.9
+    assert "CD" in set(tr.truth.behaviour)
+    assert (d.ctrl_mode == 1).all() and (d.ctrl_target_valid == 1).all()
+
+
+def test_newton_euler_consistency_of_sensor_wrenches():
+    tr = hri.simulate_training_trial(CFG, SUBJ, "TS9", "T01", "S07", seed=13)
+    F_H, tau_H = _object_frame(tr, "H")
+    F_R, tau_R = _object_frame(tr, "R")
+    F_SUM, tau_SUM = F_H + F_R, tau_H + tau_R
+    m = CFG["object"]["mass_kg"]
+    # gravity is carried by the partners; xy net force is the (small) inertia m a
+    assert F_SUM[:, 2].mean() == pytest.approx(m * 9.81, rel=0.01)
+    assert np.abs(F_SUM[:, :2]).mean() < 0.2 * np.abs(F_H[:, :2]).mean()
+    # tau_SUM = delta x m (a - g) = delta x F_SUM (up to sensor noise)
+    delta = np.array(CFG["object"]["com_offset_m"])
+    resid = tau_SUM - np.cross(delta, F_SUM)
+    assert np.sqrt(np.mean(resid**2)) < 0.03
+    # delta_x x weight: a constant torque about y, far above the noise
+    m_g_dx = CFG["object"]["mass_kg"] * 9.81 * delta[0]
+    assert tau_SUM[:, 1].mean() == pytest.approx(-m_g_dx, rel=0.05)
+
+
+def test_determinism_same_seed_same_bytes():
+    a = hri.simulate_training_trial(CFG, SUBJ, "TS11", "T05", "S07", seed=21)
+    b = hri.simulate_training_trial(CFG, SUBJ, "TS11", "T05", "S07", seed=21)
+    c = hri.simulate_training_trial(CFG, SUBJ, "TS11", "T05", "S07", seed=22)
+    assert a.data.to_numpy().tobytes() == b.data.to_numpy().tobytes()
+    assert a.truth.equals(b.truth) and a.meta == b.meta
+    assert a.data.shape != c.data.shape or not np.array_equal(a.data.to_numpy(),
+                                                              c.data.to_numpy())
+    assert hri.draw_subject(CFG, 7) == SUBJ
+
+
+def test_training_truth_follows_table_3_1_intentions():
+    seq = {}
+    for sc in ("TS1", "TS3", "TS6", "TS9", "TS11"):
+        tr = hri.simulate_training_trial(CFG, SUBJ, sc, "T", "S07", seed=31)
+        assert tr.meta["parked"]
+        b = list(tr.truth.behaviour)
+        seq[sc] = [x for i, x in enumerate(b) if i == 0 or b[i - 1] != x]
+    assert seq["TS1"] == ["WH"]
+    assert seq["TS3"] == ["CD"]
+    assert seq["TS6"] == ["WH", "CP"]
+    assert seq["TS9"] == ["WH", "CD"]
+    assert seq["TS11"] == ["CD", "WH", "CP"]
+
+
+def test_c3_with_scripted_classifiers():
+    wh = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C3", "V03", "S07", seed=14,
+                                       online_classifier=OnlineClassifier(_Const("WH")))
+    d = wh.data
+    k = int(np.flatnonzero(d.ctrl_mode.to_numpy() == 1)[0])
+    assert k > 0 and (d.ctrl_mode.iloc[k:] == 1).all()          # proactive for good
+    # the classifier starts on the sample after the target estimate
+    assert (d.ctrl_raw_pred.iloc[:k + 1] == 0).all() and (d.ctrl_raw_pred.iloc[k + 1:] == 1).all()
+    assert (d.ctrl_proc_pred.iloc[k + 20] == 1) and (d.ctrl_proc_pred.iloc[k + 19] == 0)
+    tgt = d[["ctrl_target_x", "ctrl_target_y"]].iloc[k].to_numpy()
+    assert np.hypot(*tgt) == pytest.approx(CFG["geometry"]["boundary_radius_m"])
+    assert np.hypot(*(tgt - B)) < 0.06
+    cd = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C3", "V04", "S07", seed=14,
+                                       online_classifier=OnlineClassifier(_Const("CD")))
+    mode = cd.data.ctrl_mode.to_numpy()
+    ups = np.flatnonzero(np.diff(mode) == 1)
+    downs = np.flatnonzero(np.diff(mode) == -1)
+    assert len(ups) >= 2 and len(downs) >= 1          # CD -> follower -> re-estimated
+    j = int(downs[0]) + 1
+    assert cd.data.ctrl_proc_pred.iloc[j] == 2 and cd.data.ctrl_proc_pred.iloc[j + 1] == 0
+    ramp = int(round(CFG["controller"]["fatt_ramp_s"] * CFG["sample_rate_hz"]))
+    fatt = np.hypot(cd.data.ctrl_fatt_x, cd.data.ctrl_fatt_y).to_numpy()
+    assert fatt[j + ramp + 1] == 0.0 and fatt[j] > 0.0
+    cp = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C3", "V05", "S07", seed=14,
+                                       online_classifier=OnlineClassifier(_Const("CP")))
+    assert (np.diff(cp.data.ctrl_mode.to_numpy()) == 1).sum() == 1  # no re-estimation
+    with pytest.raises(ValueError, match="online_classifier"):
+        hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C3", "V", "S", seed=1)
+
+
+def test_plans_and_config_errors():
+    tp = hri.training_plan(CFG)
+    assert len(tp) == 32 and tp == hri.training_plan(CFG)
+    names = [s for _, s in tp]
+    assert all(names.count(f"TS{i}") == 2 for i in range(1, 17))
+    vp = hri.validation_plan(CFG)
+    assert len(vp) == 18
+    assert all(sum(1 for _, s, c in vp if (s, c) == (es, cc)) == 2
+               for es in ("ES1", "ES2", "ES3") for cc in ("C1", "C2", "C3"))
+    with pytest.raises(ValueError, match="TS99"):
+        hri.simulate_training_trial(CFG, SUBJ, "TS99", "T", "S", seed=1)
+    with pytest.raises(ValueError, match="condition"):
+        hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C9", "V", "S", seed=1)
+
+
+def test_config_matches_schema():
+    jsonschema = pytest.importorskip("jsonschema")
+    root = Path(__file__).resolve().parents[1]
+    schema = yaml.safe_load((root / "workflow/schemas/sections/twin_hri.schema.yaml").read_text())
+    jsonschema.validate({"twin_hri": CFG}, schema)
+    bad = {"twin_hri": {**CFG, "controller": {**CFG["controller"], "n": 0}}}
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(bad, schema)

@@ -1,0 +1,130 @@
+"""End-to-end runs of the tiny workflow config (config/test/config.yaml).
+
+One full run of the tiny DAG in a scratch copy of the repository, a second identical run
+for byte-identical results, and dry runs that check what Snakemake would re-run after
+adding a subject or changing a classifier setting.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+TEST_CONFIG = "config/test/config.yaml"
+
+pytestmark = pytest.mark.slow
+
+
+def _copy_repo(dst: Path) -> Path:
+    for name in ("Snakefile", "workflow", "config", "docs"):
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dst / name)
+        else:
+            shutil.copy2(src, dst / name)
+    (dst / "raw").mkdir()
+    return dst
+
+
+def _snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    proc = subprocess.run(
+        [*SNAKEMAKE, "--configfile", TEST_CONFIG, *args],
+        cwd=cwd, capture_output=True, text=True,
+    )
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+def _dry_run_jobs(cwd: Path, *extra: str) -> dict[str, int]:
+    """Rule -> job count of `snakemake -n` (parsed from the job-stats table)."""
+    proc = _snakemake(cwd, "-n", "--quiet", "rules", *extra)
+    jobs: dict[str, int] = {}
+    for line in proc.stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] != "total":
+            jobs[parts[0]] = int(parts[1])
+    return jobs
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory) -> Path:
+    work = _copy_repo(tmp_path_factory.mktemp("tiny_a"))
+    _snakemake(work, "--cores", "2")
+    return work
+
+
+def test_tiny_run_produces_every_stage(tiny_run: Path) -> None:
+    r = tiny_run / "results"
+    sheet = pd.read_csv(tiny_run / "config/test/subjects.tsv", sep="\t")
+    hhi = sheet[sheet["study"] == "hhi"]["subject"]
+    for s in hhi:
+        for t in ("T01", "T02"):
+            table = pd.read_parquet(r / f"hhi/torque/{s}/{t}.parquet")
+            # eq. 2.1 holds in the written table
+            assert (table["tau_E_x"] - table["tau_c_E_x"] - table["tau_m_E_x"]).abs().max() < 1e-9
+            prov = json.loads((r / f"hhi/torque/{s}/{t}.parquet.prov.json").read_text())
+            assert len(prov["inputs"]) == 2 and "code_version" in prov
+    cls = pd.read_csv(r / "tables/classification_hhi.csv")
+    assert {f"{s}_rf" for s in ("FSB", "FPB", "TSB", "TPB", "WSB", "WPB")} <= set(cls["run"])
+    assert cls["accuracy_pct"].between(0, 100).all()
+    assert ((cls["ber"] >= 0) & (cls["ber"] <= 1)).all()
+    agreement = pd.read_csv(r / "tables/segmentation_agreement_hhi.csv")
+    assert len(agreement) > 0
+    assert (r / "paper_comparison.md").read_text().startswith("# Paper comparison")
+    for fig in ("fig2_5_wrench_patterns", "fig2_7_force_sets", "fig2_13_selected_subsets"):
+        assert (r / f"figures/{fig}.png").stat().st_size > 1000
+        assert (r / f"figures/{fig}.pdf").stat().st_size > 1000
+    manifest = pd.read_csv(r / "MANIFEST.tsv", sep="\t")
+    assert (manifest["rule"] != "unknown").mean() > 0.9
+    row = manifest[manifest["path"] == "results/tables/classification_hhi.csv"].iloc[0]
+    digest = hashlib.sha256((tiny_run / row["path"]).read_bytes()).hexdigest()
+    assert row["sha256"] == digest
+
+
+def test_nothing_to_do_after_a_complete_run(tiny_run: Path) -> None:
+    proc = _snakemake(tiny_run, "-n")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_classifier_setting_reruns_no_upstream_job(tiny_run: Path) -> None:
+    override = tiny_run / "override.yaml"
+    override.write_text("classification:\n  models:\n    rf:\n      n_estimators: 7\n")
+    jobs = _dry_run_jobs(tiny_run, "--configfile", TEST_CONFIG, str(override))
+    assert jobs, "changing the forest must re-run something"
+    for upstream in ("simulate_hhi", "torque_hhi", "segment_hhi", "features_hhi",
+                     "simulate_hri_training", "torque_hri", "features_hri"):
+        assert upstream not in jobs
+    assert jobs.get("train_rf_hhi", 0) >= 1
+
+
+def test_new_subject_reruns_only_its_jobs_and_aggregates(tiny_run: Path) -> None:
+    sheet = tiny_run / "config/test/subjects.tsv"
+    original = sheet.read_text()
+    try:
+        sheet.write_text(original.rstrip("\n") + "\nS99\thhi\tmain\tsimulated\t1099\t\n")
+        jobs = _dry_run_jobs(tiny_run)
+    finally:
+        sheet.write_text(original)
+    assert jobs.get("simulate_hhi") == 1
+    assert jobs.get("torque_hhi") == 1
+    assert jobs.get("features_hhi") == 1
+    assert jobs.get("dataset_hhi") == 1
+    assert "simulate_hri_training" not in jobs
+
+
+def test_two_runs_give_identical_bytes(tiny_run: Path, tmp_path_factory) -> None:
+    second = _copy_repo(tmp_path_factory.mktemp("tiny_b"))
+    _snakemake(second, "--cores", "2")
+    a = (tiny_run / "results/MANIFEST.tsv").read_text()
+    b = (second / "results/MANIFEST.tsv").read_text()
+    assert a == b
