@@ -182,8 +182,9 @@ twin_hhi:
     max_force_n: 40.0             # impedance force saturation per hand
     max_wrist_torque_nm: 2.5
     tremor_cutoff_hz: 4.0         # low-pass of the physiological force noise
-    quiet_speed_m_s: 0.02         # object counts as quiet below these speeds
-    quiet_rate_rad_s: 0.1
+    quiet_speed_m_s: 0.025        # object counts as quiet below these (low-passed) speeds
+    quiet_rate_rad_s: 0.12
+    quiet_filter_s: 0.25          # time constant of the perceived (mean-square) speed
     settle_dwell_s: 0.25          # quiet time before the next primitive is started
     reaction_jitter_s: 0.05       # per-start sd around the dyad's reaction time
     speed_jitter: 0.05            # per-primitive sd of the speed factor

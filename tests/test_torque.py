@@ -80,6 +80,7 @@ def test_total_torque_is_sum_and_columns_complete():
 
 
 def test_missing_sensor_geometry_is_a_clear_error():
-    raw = pd.DataFrame({"time": [0.0], **{f"E_{c}": [0.0] for c in ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")}})
+    channels = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
+    raw = pd.DataFrame({"time": [0.0], **{f"E_{c}": [0.0] for c in channels}})
     with pytest.raises(ValueError, match="sensors: no geometry for partner 'E'"):
         torque_table(raw, {}, partners=("E",))

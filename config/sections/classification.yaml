@@ -21,9 +21,12 @@ classification:
     level: 0.95
   hhi:
     classes: [HT, CT, HR, CR]   # Section 2.1.5 behaviours, confusion-matrix order
-    # 8 trials train, 4 test, for all subjects (2.4.2). A list of trial ids, or an integer
-    # k = every k-th trial of the sorted ids (3 -> T03, T06, T09, T12).
-    test_trials: [T03, T06, T09, T12]
+    # 8 trials train, 4 test, for all subjects (2.4.2; the paper does not say which). Default:
+    # the second repetition of Sc3 (T04), Sc4 (T08), Sc5 (T10) and Sc1 (T11) with the
+    # trial order of `hhi.trial_order`, so every test scenario was also seen in training and
+    # the test set holds all four behaviours. A list of trial ids, or an integer k = every
+    # k-th trial of the sorted ids (3 -> T03, T06, T09, T12).
+    test_trials: [T04, T08, T10, T11]
     rate_hz: 50                 # decimate 1 kHz features to this rate before training; null = full rate
     forward_max: 30             # forward selection over the first 1..forward_max MDI-ranked features
   hri:

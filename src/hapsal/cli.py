@@ -317,7 +317,10 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
     if args.model == "rf":
         write_csv(mdi_ranking(model, features), out / "mdi.csv")
     if args.save_model:
-        bundle = {"model": model, "features": features, "classes": classes}
+        from hapsal.hri.online import to_onnx_bytes
+
+        bundle = {"model": model, "features": features, "classes": classes,
+                  "onnx": to_onnx_bytes(model)}
         with open(out / "model.pkl", "wb") as fh:
             pickle.dump(bundle, fh, protocol=5)
     for name in ("predictions.parquet", "metrics.json", "confusion.csv"):

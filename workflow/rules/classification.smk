@@ -23,15 +23,15 @@ rule dataset_hhi:
     output:
         data="results/hhi/dataset.parquet",
         prov="results/hhi/dataset.parquet.prov.json",
-    params:
-        rate=f"--rate-hz {HHI_RATE}" if HHI_RATE else "",
-        source=config["hhi"]["sample_rate_hz"],
     log:
         "results/logs/dataset_hhi.log",
     threads: 1
     resources:
         mem_mb=6000,
         runtime=10,
+    params:
+        rate=f"--rate-hz {HHI_RATE}" if HHI_RATE else "",
+        source=config["hhi"]["sample_rate_hz"],
     shell:
         "{HAPSAL} dataset --inputs {input} --source-rate-hz {params.source} {params.rate}"
         " --out {output.data} > {log} 2>&1"
@@ -42,18 +42,18 @@ rule train_rf_hhi:
         "results/hhi/dataset.parquet",
     output:
         run_files("results/hhi/classification/{fset}_rf", extra=["mdi.csv"]),
-    wildcard_constraints:
-        fset="|".join(FEATURE_SETS),
-    params:
-        cfg=lambda w: section("classification"),
     log:
         "results/logs/train_rf_hhi/{fset}.log",
     benchmark:
         "results/benchmarks/train_rf_hhi/{fset}.tsv"
+    wildcard_constraints:
+        fset="|".join(FEATURE_SETS),
     threads: 1
     resources:
         mem_mb=4000,
         runtime=30,
+    params:
+        cfg=lambda w: section("classification"),
     shell:
         "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set {wildcards.fset} --model rf"
@@ -65,18 +65,18 @@ rule train_alt_hhi:
         "results/hhi/dataset.parquet",
     output:
         run_files("results/hhi/classification/WPB_{model}"),
-    wildcard_constraints:
-        model="|".join(ALT_MODELS),
-    params:
-        cfg=lambda w: section("classification"),
     log:
         "results/logs/train_alt_hhi/{model}.log",
     benchmark:
         "results/benchmarks/train_alt_hhi/{model}.tsv"
+    wildcard_constraints:
+        model="|".join(ALT_MODELS),
     threads: 1
     resources:
         mem_mb=4000,
         runtime=30,
+    params:
+        cfg=lambda w: section("classification"),
     shell:
         "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model {wildcards.model}"
@@ -88,8 +88,6 @@ rule loso_fold_hhi:
         "results/hhi/dataset.parquet",
     output:
         run_files("results/hhi/loso/{subject}", extra=["mdi.csv"]),
-    params:
-        cfg=lambda w: section("classification"),
     log:
         "results/logs/loso_fold_hhi/{subject}.log",
     benchmark:
@@ -98,6 +96,8 @@ rule loso_fold_hhi:
     resources:
         mem_mb=4000,
         runtime=30,
+    params:
+        cfg=lambda w: section("classification"),
     shell:
         "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model rf --held-out {wildcards.subject}"
@@ -110,8 +110,6 @@ rule forward_hhi:
         ranking="results/hhi/classification/WPB_rf/mdi.csv",
     output:
         run_files("results/hhi/forward/{n}", extra=["mdi.csv"]),
-    params:
-        cfg=lambda w: section("classification"),
     log:
         "results/logs/forward_hhi/{n}.log",
     benchmark:
@@ -120,6 +118,8 @@ rule forward_hhi:
     resources:
         mem_mb=4000,
         runtime=30,
+    params:
+        cfg=lambda w: section("classification"),
     shell:
         "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input.data}"
         " --features-list {input.ranking} --n-features {wildcards.n} --model rf"
@@ -151,17 +151,20 @@ rule compare_hhi:
     output:
         ci="results/hhi/compare/ci.csv",
         mcnemar="results/hhi/compare/mcnemar.csv",
-        prov=["results/hhi/compare/ci.csv.prov.json", "results/hhi/compare/mcnemar.csv.prov.json"],
-    params:
-        cfg=lambda w: section("classification"),
-        names=" ".join(HHI_RUNS),
-        pairs=" ".join(MCNEMAR_PAIRS),
+        prov=[
+            "results/hhi/compare/ci.csv.prov.json",
+            "results/hhi/compare/mcnemar.csv.prov.json",
+        ],
     log:
         "results/logs/compare_hhi.log",
     threads: 1
     resources:
         mem_mb=3000,
         runtime=20,
+    params:
+        cfg=lambda w: section("classification"),
+        names=" ".join(HHI_RUNS),
+        pairs=" ".join(MCNEMAR_PAIRS),
     shell:
         "{HAPSAL} compare --params-json {params.cfg:q} --names {params.names}"
         " --predictions {input} --pairs {params.pairs} --out-dir results/hhi/compare"
@@ -185,15 +188,15 @@ rule summarize_hhi:
         mdi_md="results/tables/mdi_ranking_hhi.md",
         mcnemar="results/tables/mcnemar_hhi.csv",
         mcnemar_md="results/tables/mcnemar_hhi.md",
-    params:
-        names=" ".join(HHI_RUNS),
-        dirs=" ".join(HHI_RUNS.values()),
     log:
         "results/logs/summarize_hhi.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        names=" ".join(HHI_RUNS),
+        dirs=" ".join(HHI_RUNS.values()),
     shell:
         "{HAPSAL} summarize-hhi --names {params.names} --dirs {params.dirs}"
         " --ci {input.ci} --mcnemar {input.mcnemar} --mdi {input.mdi}"

@@ -5,12 +5,12 @@
 rule features_hhi:
     input:
         table=expand("results/hhi/torque/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
-        segments=expand("results/hhi/segments/{{subject}}/{trial}.csv", trial=HHI_TRIALS),
+        segments=expand(
+            "results/hhi/segments/{{subject}}/{trial}.csv", trial=HHI_TRIALS
+        ),
     output:
         features="results/hhi/features/{subject}.parquet",
         prov="results/hhi/features/{subject}.parquet.prov.json",
-    params:
-        cfg=lambda w: section("features"),
     log:
         "results/logs/features_hhi/{subject}.log",
     benchmark:
@@ -19,6 +19,8 @@ rule features_hhi:
     resources:
         mem_mb=3000,
         runtime=15,
+    params:
+        cfg=lambda w: section("features"),
     shell:
         "{HAPSAL} features --study hhi --params-json {params.cfg:q} --torque {input.table}"
         " --segments {input.segments} --out {output.features} > {log} 2>&1"

@@ -12,9 +12,7 @@ def _first_trial(scenario):
 
 
 FIG25_SUBJECT = HHI_SUBJECTS[0] if HHI_SUBJECTS else None
-FIG25_TRIALS = [
-    _first_trial(s) for s in ("Sc4", "Sc5") if s in HHI_SCENARIO.values()
-]
+FIG25_TRIALS = [_first_trial(s) for s in ("Sc4", "Sc5") if s in HHI_SCENARIO.values()]
 
 
 rule figure_2_5:
@@ -22,7 +20,11 @@ rule figure_2_5:
         tables=[f"results/hhi/torque/{FIG25_SUBJECT}/{t}.parquet" for t in FIG25_TRIALS],
         segments=[f"results/hhi/segments/{FIG25_SUBJECT}/{t}.csv" for t in FIG25_TRIALS],
     output:
-        report(_fig("fig2_5_wrench_patterns"), caption="../report/fig2_5.rst", category="1. pHHI raw"),
+        report(
+            _fig("fig2_5_wrench_patterns"),
+            caption="../report/fig2_5.rst",
+            category="1. pHHI raw",
+        ),
     log:
         "results/logs/figure_2_5.log",
     threads: 1
@@ -57,14 +59,14 @@ rule figures_chapter2:
             caption="../report/classification.rst",
             category="3. pHHI classification",
         ),
-    params:
-        cfg=lambda w: section("figures"),
     log:
         "results/logs/figures_chapter2.log",
     threads: 1
     resources:
         mem_mb=2000,
         runtime=5,
+    params:
+        cfg=lambda w: section("figures"),
     shell:
         "{HAPSAL} figure chapter2 --params-json {params.cfg:q} --results results"
         " --out-dir {FIG} > {log} 2>&1"
@@ -85,7 +87,9 @@ rule figures_chapter3:
         tukey="results/tables/tukey_hri.csv",
     output:
         report(
-            _fig("fig3_7_confusion") + _fig("fig3_9_online_c3") + _fig("fig3_10_task_metrics"),
+            _fig("fig3_7_confusion")
+            + _fig("fig3_9_online_c3")
+            + _fig("fig3_10_task_metrics"),
             caption="../report/hri.rst",
             category="4. pHRI",
         ),

@@ -16,26 +16,30 @@ HRI_RATE = config["twin_hri"]["sample_rate_hz"]
 def _sim_outputs(trials):
     return {
         kind: expand(f"raw/hri/{{{{subject}}}}/{{trial}}.{ext}", trial=trials)
-        for kind, ext in (("parquet", "parquet"), ("sidecar", "json"), ("truth", "truth.csv"))
+        for kind, ext in (
+            ("parquet", "parquet"),
+            ("sidecar", "json"),
+            ("truth", "truth.csv"),
+        )
     }
 
 
 rule simulate_hri_training:
     output:
         **_sim_outputs(HRI_TRAIN_TRIALS),
-    wildcard_constraints:
-        subject="|".join(subjects("hri", "training", "simulated")) or "NO_SUBJECT",
-    params:
-        cfg=lambda w: section("twin_hri"),
-        seed=lambda w: seed_of(w.subject),
     log:
         "results/logs/simulate_hri_training/{subject}.log",
     benchmark:
         "results/benchmarks/simulate_hri_training/{subject}.tsv"
+    wildcard_constraints:
+        subject="|".join(subjects("hri", "training", "simulated")) or "NO_SUBJECT",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=20,
+    params:
+        cfg=lambda w: section("twin_hri"),
+        seed=lambda w: seed_of(w.subject),
     shell:
         "{HAPSAL} simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --experiment training"
@@ -47,19 +51,19 @@ rule simulate_hri_validation:
         model="results/hri/classification/WPB_rf/model.pkl",
     output:
         **_sim_outputs(HRI_VALID_TRIALS),
-    wildcard_constraints:
-        subject="|".join(subjects("hri", "validation", "simulated")) or "NO_SUBJECT",
-    params:
-        cfg=lambda w: section("twin_hri"),
-        seed=lambda w: seed_of(w.subject),
     log:
         "results/logs/simulate_hri_validation/{subject}.log",
     benchmark:
         "results/benchmarks/simulate_hri_validation/{subject}.tsv"
+    wildcard_constraints:
+        subject="|".join(subjects("hri", "validation", "simulated")) or "NO_SUBJECT",
     threads: 1
     resources:
         mem_mb=1500,
         runtime=30,
+    params:
+        cfg=lambda w: section("twin_hri"),
+        seed=lambda w: seed_of(w.subject),
     shell:
         "{HAPSAL} simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --experiment validation --model {input.model}"
@@ -70,10 +74,12 @@ rule torque_hri:
     input:
         raw=lambda w: [raw_trial("hri", w.subject, t) for t in HRI_TRAIN_TRIALS],
     output:
-        table=expand("results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS),
-        sidecar=expand("results/hri/torque/{{subject}}/{trial}.json", trial=HRI_TRAIN_TRIALS),
-    params:
-        cfg=lambda w: section("io"),
+        table=expand(
+            "results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS
+        ),
+        sidecar=expand(
+            "results/hri/torque/{{subject}}/{trial}.json", trial=HRI_TRAIN_TRIALS
+        ),
     log:
         "results/logs/torque_hri/{subject}.log",
     benchmark:
@@ -82,6 +88,8 @@ rule torque_hri:
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        cfg=lambda w: section("io"),
     shell:
         "{HAPSAL} torque --study hri --params-json {params.cfg:q}"
         " --inputs {input.raw} --outputs {output.table} > {log} 2>&1"
@@ -89,15 +97,12 @@ rule torque_hri:
 
 rule segment_hri:
     input:
-        table=expand("results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS),
+        table=expand(
+            "results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS
+        ),
     output:
-        segments=expand("results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS),
-    params:
-        cfg=lambda w: section("segmentation"),
-        annotations=lambda w: (
-            f"--annotation-dir {annotation_dir(w.subject, 'hri')}"
-            if annotation_dir(w.subject, "hri")
-            else ""
+        segments=expand(
+            "results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS
         ),
     log:
         "results/logs/segment_hri/{subject}.log",
@@ -105,6 +110,13 @@ rule segment_hri:
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        cfg=lambda w: section("segmentation"),
+        annotations=lambda w: (
+            f"--annotation-dir {annotation_dir(w.subject, 'hri')}"
+            if annotation_dir(w.subject, "hri")
+            else ""
+        ),
     shell:
         "{HAPSAL} segment --study hri --params-json {params.cfg:q} {params.annotations}"
         " --inputs {input.table} --outputs {output.segments} > {log} 2>&1"
@@ -130,14 +142,14 @@ rule segmentation_agreement_hri:
     output:
         csv="results/tables/segmentation_agreement_hri.csv",
         md="results/tables/segmentation_agreement_hri.md",
-    params:
-        classes=" ".join(config["classification"]["hri"]["classes"]),
     log:
         "results/logs/segmentation_agreement_hri.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        classes=" ".join(config["classification"]["hri"]["classes"]),
     shell:
         "{HAPSAL} agreement --torque {input.table} --segments {input.segments}"
         " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"
@@ -145,18 +157,22 @@ rule segmentation_agreement_hri:
 
 rule features_hri:
     input:
-        table=expand("results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS),
-        segments=expand("results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS),
+        table=expand(
+            "results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS
+        ),
+        segments=expand(
+            "results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS
+        ),
     output:
         features="results/hri/features/{subject}.parquet",
-    params:
-        cfg=lambda w: section("features"),
     log:
         "results/logs/features_hri/{subject}.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        cfg=lambda w: section("features"),
     shell:
         "{HAPSAL} features --study hri --params-json {params.cfg:q} --torque {input.table}"
         " --segments {input.segments} --out {output.features} > {log} 2>&1"
@@ -183,8 +199,6 @@ rule train_rf_hri:
         "results/hri/dataset.parquet",
     output:
         run_files("results/hri/classification/WPB_rf", extra=["mdi.csv", "model.pkl"]),
-    params:
-        cfg=lambda w: section("classification"),
     log:
         "results/logs/train_rf_hri.log",
     benchmark:
@@ -193,6 +207,8 @@ rule train_rf_hri:
     resources:
         mem_mb=3000,
         runtime=20,
+    params:
+        cfg=lambda w: section("classification"),
     shell:
         "{HAPSAL} train-eval --study hri --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model rf --save-model"
@@ -205,14 +221,14 @@ rule compare_hri:
     output:
         ci="results/hri/compare/ci.csv",
         mcnemar="results/hri/compare/mcnemar.csv",
-    params:
-        cfg=lambda w: section("classification"),
     log:
         "results/logs/compare_hri.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
+    params:
+        cfg=lambda w: section("classification"),
     shell:
         "{HAPSAL} compare --params-json {params.cfg:q} --names WPB_rf --predictions {input}"
         " --out-dir results/hri/compare > {log} 2>&1"
@@ -223,14 +239,14 @@ rule task_metrics_hri:
         expand("raw/hri/{{subject}}/{trial}.parquet", trial=HRI_VALID_TRIALS),
     output:
         "results/hri/task_metrics/{subject}.csv",
-    params:
-        cfg=lambda w: section("twin_hri"),
     log:
         "results/logs/task_metrics_hri/{subject}.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        cfg=lambda w: section("twin_hri"),
     shell:
         "{HAPSAL} task-metrics --params-json {params.cfg:q} --inputs {input}"
         " --out {output} > {log} 2>&1"

@@ -18,8 +18,11 @@ def all_targets_without_report():
 
 
 def report_targets():
-    return ["results/paper_comparison.md", "results/MANIFEST.tsv"]
-
+    return [
+        "results/paper_comparison.md",
+        "results/MANIFEST.tsv",
+        "results/provenance/config_used.yaml",
+    ]
 
 
 rule paper_comparison:
@@ -32,7 +35,11 @@ rule paper_comparison:
             else []
         ),
     output:
-        report("results/paper_comparison.md", caption="../report/comparison.rst", category="0. Summary"),
+        report(
+            "results/paper_comparison.md",
+            caption="../report/comparison.rst",
+            category="0. Summary",
+        ),
     log:
         "results/logs/paper_comparison.log",
     threads: 1
@@ -60,3 +67,26 @@ rule manifest:
         " > {log} 2>&1"
 
 
+rule record_environment:
+    output:
+        config=report(
+            "results/provenance/config_used.yaml",
+            caption="../report/environment.rst",
+            category="0. Summary",
+        ),
+        versions=report(
+            "results/provenance/software_versions.tsv",
+            caption="../report/environment.rst",
+            category="0. Summary",
+        ),
+    log:
+        "results/logs/record_environment.log",
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    params:
+        cfg=lambda w: json.dumps(config, sort_keys=True),
+    shell:
+        "{HAPSAL} record-env --config-json {params.cfg:q} --out-dir results/provenance"
+        " > {log} 2>&1"

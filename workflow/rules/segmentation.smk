@@ -7,14 +7,11 @@ rule segment_hhi:
     input:
         table=expand("results/hhi/torque/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
     output:
-        segments=expand("results/hhi/segments/{{subject}}/{trial}.csv", trial=HHI_TRIALS),
-        prov=expand("results/hhi/segments/{{subject}}/{trial}.csv.prov.json", trial=HHI_TRIALS),
-    params:
-        cfg=lambda w: section("segmentation"),
-        annotations=lambda w: (
-            f"--annotation-dir {annotation_dir(w.subject, 'hhi')}"
-            if annotation_dir(w.subject, "hhi")
-            else ""
+        segments=expand(
+            "results/hhi/segments/{{subject}}/{trial}.csv", trial=HHI_TRIALS
+        ),
+        prov=expand(
+            "results/hhi/segments/{{subject}}/{trial}.csv.prov.json", trial=HHI_TRIALS
         ),
     log:
         "results/logs/segment_hhi/{subject}.log",
@@ -24,6 +21,13 @@ rule segment_hhi:
     resources:
         mem_mb=1500,
         runtime=15,
+    params:
+        cfg=lambda w: section("segmentation"),
+        annotations=lambda w: (
+            f"--annotation-dir {annotation_dir(w.subject, 'hhi')}"
+            if annotation_dir(w.subject, "hhi")
+            else ""
+        ),
     shell:
         "{HAPSAL} segment --study hhi --params-json {params.cfg:q} {params.annotations}"
         " --inputs {input.table} --outputs {output.segments} > {log} 2>&1"
@@ -42,7 +46,9 @@ rule segmentation_agreement_hhi:
             trial=HHI_TRIALS,
         ),
         truth=expand(
-            "raw/hhi/{subject}/{trial}.truth.csv", subject=HHI_SIMULATED, trial=HHI_TRIALS
+            "raw/hhi/{subject}/{trial}.truth.csv",
+            subject=HHI_SIMULATED,
+            trial=HHI_TRIALS,
         ),
     output:
         csv=report(
@@ -52,14 +58,14 @@ rule segmentation_agreement_hhi:
         ),
         md="results/tables/segmentation_agreement_hhi.md",
         prov="results/tables/segmentation_agreement_hhi.csv.prov.json",
-    params:
-        classes=" ".join(config["classification"]["hhi"]["classes"]),
     log:
         "results/logs/segmentation_agreement_hhi.log",
     threads: 1
     resources:
         mem_mb=2000,
         runtime=10,
+    params:
+        classes=" ".join(config["classification"]["hhi"]["classes"]),
     shell:
         "{HAPSAL} agreement --torque {input.table} --segments {input.segments}"
         " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"

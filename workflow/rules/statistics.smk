@@ -12,14 +12,14 @@ rule statistics_hri:
         tukey="results/tables/tukey_hri.csv",
         rm_anova="results/tables/rm_anova_hri.csv",
         md="results/tables/statistics_hri.md",
-    params:
-        cfg=lambda w: section("statistics"),
     log:
         "results/logs/statistics_hri.log",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
+    params:
+        cfg=lambda w: section("statistics"),
     shell:
         "{HAPSAL} stats-hri --params-json {params.cfg:q} --inputs {input}"
         " --out-dir results/tables > {log} 2>&1"

@@ -9,10 +9,9 @@ rule torque_hhi:
         table=expand("results/hhi/torque/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
         sidecar=expand("results/hhi/torque/{{subject}}/{trial}.json", trial=HHI_TRIALS),
         prov=expand(
-            "results/hhi/torque/{{subject}}/{trial}.parquet.prov.json", trial=HHI_TRIALS
+            "results/hhi/torque/{{subject}}/{trial}.parquet.prov.json",
+            trial=HHI_TRIALS,
         ),
-    params:
-        cfg=lambda w: section("io"),
     log:
         "results/logs/torque_hhi/{subject}.log",
     benchmark:
@@ -21,6 +20,8 @@ rule torque_hhi:
     resources:
         mem_mb=1500,
         runtime=20,
+    params:
+        cfg=lambda w: section("io"),
     shell:
         "{HAPSAL} torque --study hhi --params-json {params.cfg:q}"
         " --inputs {input.raw} --outputs {output.table} > {log} 2>&1"

@@ -7,20 +7,20 @@ rule simulate_hhi:
         parquet=expand("raw/hhi/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
         sidecar=expand("raw/hhi/{{subject}}/{trial}.json", trial=HHI_TRIALS),
         truth=expand("raw/hhi/{{subject}}/{trial}.truth.csv", trial=HHI_TRIALS),
-    wildcard_constraints:
-        subject="|".join(HHI_SIMULATED) or "NO_SIMULATED_SUBJECT",
-    params:
-        cfg=lambda w: section("twin_hhi"),
-        seed=lambda w: seed_of(w.subject),
-        trials=hhi_trial_args,
     log:
         "results/logs/simulate_hhi/{subject}.log",
     benchmark:
         "results/benchmarks/simulate_hhi/{subject}.tsv"
+    wildcard_constraints:
+        subject="|".join(HHI_SIMULATED) or "NO_SIMULATED_SUBJECT",
     threads: 1
     resources:
         mem_mb=1000,
         runtime=30,
+    params:
+        cfg=lambda w: section("twin_hhi"),
+        seed=lambda w: seed_of(w.subject),
+        trials=hhi_trial_args,
     shell:
         "{HAPSAL} simulate-hhi --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --trials {params.trials}"

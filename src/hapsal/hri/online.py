@@ -119,24 +119,33 @@ class NumpyForest:
         return np.array([self.predict_one(x) for x in X], dtype=self.classes_.dtype)
 
 
+def to_onnx_bytes(rf) -> bytes:
+    """Serialised ONNX model of a fitted random forest (float64 input, no zipmap)."""
+    from skl2onnx import to_onnx
+
+    onx = to_onnx(rf, np.zeros((1, int(rf.n_features_in_)), np.float64),
+                  options={id(rf): {"zipmap": False}},
+                  target_opset={"": 17, "ai.onnx.ml": 3})
+    return onx.SerializeToString()
+
+
 class FastForest:
     """ONNX (skl2onnx + onnxruntime, 1 thread) version of a fitted random forest."""
 
-    def __init__(self, rf) -> None:
+    def __init__(self, rf, onnx_bytes: bytes | None = None) -> None:
         _check_forest(rf)
         import onnxruntime as ort
-        from skl2onnx import to_onnx
 
         self.classes_ = np.asarray(rf.classes_)
         self.n_features_in_ = int(rf.n_features_in_)
-        onx = to_onnx(rf, np.zeros((1, self.n_features_in_), np.float64),
-                      options={id(rf): {"zipmap": False}},
-                      target_opset={"": 17, "ai.onnx.ml": 3})
+        # Converting a deep 100-tree forest takes tens of seconds: convert once at training
+        # time (``to_onnx_bytes``) and pass the bytes to every simulation job.
+        if onnx_bytes is None:
+            onnx_bytes = to_onnx_bytes(rf)
         so = ort.SessionOptions()
         so.intra_op_num_threads = 1
         so.inter_op_num_threads = 1
-        self._sess = ort.InferenceSession(onx.SerializeToString(), so,
-                                          providers=["CPUExecutionProvider"])
+        self._sess = ort.InferenceSession(onnx_bytes, so, providers=["CPUExecutionProvider"])
         self._in = self._sess.get_inputs()[0].name
         self._out = [self._sess.get_outputs()[0].name]
         self._buf = np.zeros((1, self.n_features_in_), np.float64)
@@ -217,7 +226,8 @@ class OnlineClassifier:
         index = np.array([names.index(f) for f in bundle["features"]])
         model = bundle["model"]
         if hasattr(model, "estimators_") and hasattr(model, "classes_"):
-            fast = FastForest(model) if backend == "onnx" else NumpyForest(model)
+            fast = (FastForest(model, bundle.get("onnx")) if backend == "onnx"
+                    else NumpyForest(model))
         else:
             fast = _SklearnOne(model)
         ctl = {}

@@ -111,7 +111,29 @@ def _manifest(args: argparse.Namespace) -> None:
     atomic_write(args.out, lambda tmp: table.to_csv(tmp, sep="\t", index=False))
 
 
+def _record_env(args: argparse.Namespace) -> None:
+    import yaml
+
+    from hapsal.io.atomic import atomic_write
+    from hapsal.report.provenance import code_version, package_versions
+
+    out = Path(args.out_dir)
+    cfg = json.loads(args.config_json)
+    atomic_write(out / "config_used.yaml",
+                 lambda tmp: tmp.write_text(yaml.safe_dump(cfg, sort_keys=True)))
+    rows = [{"package": k, "version": v} for k, v in package_versions().items()]
+    rows.append({"package": "hapsal (git describe)", "version": code_version()["git_describe"]})
+    table = pd.DataFrame(rows)
+    atomic_write(out / "software_versions.tsv",
+                 lambda tmp: table.to_csv(tmp, sep="\t", index=False))
+
+
 def add_report_commands(sub, add_config_args) -> None:
+    p = sub.add_parser("record-env", help="config used and software versions")
+    p.add_argument("--config-json", required=True)
+    p.add_argument("--out-dir", required=True)
+    p.set_defaults(func=_record_env)
+
     p = sub.add_parser("summarize-hhi", help="Chapter 2 summary tables")
     p.add_argument("--names", nargs="+", required=True)
     p.add_argument("--dirs", nargs="+", required=True)

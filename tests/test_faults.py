@@ -1,0 +1,419 @@
+"""Fault injection: every bad input stops with one clear line and leaves no partial output.
+
+CLI-level cases (``hapsal torque`` / ``hapsal segment`` on small recorded pHHI trials built
+here, then corrupted) check that stderr is exactly one ``hapsal: error:`` line naming the
+file, the offending column/row/value and a ``Fix:``, and that no output file remains.
+Snakemake-level cases run ``snakemake -n`` in a scratch copy of the workflow (tiny config)
+with a broken subject sheet, raw folder or config value. The last case kills a run mid-job
+(``kill -9`` of the process group) and checks that ``--rerun-incomplete`` reproduces the
+bytes of a clean run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from hapsal.io.schema import CANONICAL_UNITS, required_columns
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+TEST_CONFIG = "config/test/config.yaml"
+CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+IO_JSON = json.dumps(CONFIG["io"])
+RATE_HZ = 1000.0
+N_SAMPLES = 2000
+
+
+# ------------------------------------------------------------------ recorded pHHI trials
+def _trial_frame(n: int = N_SAMPLES, rate_hz: float = RATE_HZ, seed: int = 0) -> pd.DataFrame:
+    """A valid 1 kHz pHHI trial in canonical columns (docs/data_formats.md), SI units."""
+    rng = np.random.default_rng(seed)
+    cols = required_columns("hhi")
+    data = {"time": np.arange(n) / rate_hz}
+    for col in cols[1:]:
+        scale = 5.0 if "_F" in col else 0.1 if "_T" in col else 0.01
+        data[col] = scale * rng.standard_normal(n)
+    return pd.DataFrame(data, columns=cols)
+
+
+def _sidecar(scenario: str = "Sc1", rate_hz: float = RATE_HZ) -> dict:
+    sensors = CONFIG["twin_hhi"]["sensors"]
+    return {
+        "study": "hhi",
+        "subject": "R01",
+        "trial": "T01",
+        "scenario": scenario,
+        "sample_rate_hz": rate_hz,
+        "camera_rate_hz": 25,
+        "beeps_s": [0.0, 5.0],
+        "units": {c: CANONICAL_UNITS[c] for c in required_columns("hhi")},
+        "sensors": {
+            k: {
+                "position_m": sensors[k]["position_m"],
+                "rotation_sensor_to_object": sensors[k]["rotation_sensor_to_object"],
+            }
+            for k in ("E", "S")
+        },
+        "source": "recorded",
+    }
+
+
+def _write_trial(
+    folder: Path, df: pd.DataFrame, fmt: str = "parquet", name: str = "T01", **meta
+) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.{fmt}"
+    if fmt == "parquet":
+        df.to_parquet(path, index=False)
+    else:
+        df.to_csv(path, index=False)
+    (folder / f"{name}.json").write_text(json.dumps(_sidecar(**meta)))
+    return path
+
+
+def _hapsal(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "hapsal.cli", *args],
+        cwd=cwd, capture_output=True, text=True, timeout=120,
+    )
+
+
+def _torque(raw: Path, out: Path) -> subprocess.CompletedProcess:
+    return _hapsal(
+        "torque", "--study", "hhi", "--params-json", IO_JSON,
+        "--inputs", str(raw), "--outputs", str(out), cwd=raw.parent,
+    )
+
+
+def _assert_one_line_error(proc: subprocess.CompletedProcess, *phrases: str) -> str:
+    """Non-zero exit, stderr is exactly one 'hapsal: error:' line holding every phrase."""
+    assert proc.returncode != 0, proc.stdout + proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, f"expected one stderr line, got:\n{proc.stderr}"
+    line = lines[0]
+    assert line.startswith("hapsal: error:"), line
+    assert "Traceback" not in proc.stderr
+    assert "Fix:" in line, line
+    for phrase in phrases:
+        assert phrase in line, f"{phrase!r} not in {line!r}"
+    return line
+
+
+def _assert_no_output(out: Path) -> None:
+    """Neither the table, its sidecar, its provenance nor an atomic-write temp file remain."""
+    assert not out.exists()
+    if out.parent.exists():
+        assert sorted(p.name for p in out.parent.iterdir()) == []
+
+
+def test_valid_trial_is_accepted(tmp_path: Path) -> None:
+    """Control: the untouched trial passes, so every failure below is due to the fault."""
+    raw = _write_trial(tmp_path / "rec", _trial_frame())
+    out = tmp_path / "out" / "T01.parquet"
+    proc = _torque(raw, out)
+    assert proc.returncode == 0, proc.stderr
+    table = pd.read_parquet(out)
+    assert len(table) == N_SAMPLES
+    # eq. 2.1 on the written table: tau_K = tau_c_K + tau_m_K
+    assert np.allclose(table["tau_S_y"], table["tau_c_S_y"] + table["tau_m_S_y"])
+    assert out.with_suffix(".json").exists()
+
+
+# ------------------------------------------------------------------ case 1
+@pytest.mark.parametrize("damage", ["truncated", "garbage"])
+def test_corrupted_parquet_names_file_and_fix(tmp_path: Path, damage: str) -> None:
+    raw = _write_trial(tmp_path / "rec", _trial_frame())
+    blob = raw.read_bytes()
+    if damage == "truncated":  # copy interrupted half way: footer and magic missing
+        raw.write_bytes(blob[: len(blob) // 2])
+    else:  # header intact, body and footer overwritten
+        raw.write_bytes(blob[:4] + bytes(range(256)) * (len(blob) // 256))
+    out = tmp_path / "out" / "T01.parquet"
+    line = _assert_one_line_error(_torque(raw, out), str(raw), "cannot read Parquet", "re-export")
+    assert "T01.parquet" in line
+    _assert_no_output(out)
+
+
+# ------------------------------------------------------------------ case 2
+def test_csv_missing_channel_names_column(tmp_path: Path) -> None:
+    df = _trial_frame().drop(columns=["S_Tz"])
+    raw = _write_trial(tmp_path / "rec", df, fmt="csv")
+    out = tmp_path / "out" / "T01.parquet"
+    line = _assert_one_line_error(
+        _torque(raw, out), str(raw), "missing required channel(s) ['S_Tz']", "io.column_map"
+    )
+    assert "T01.csv" in line
+    _assert_no_output(out)
+
+
+# ------------------------------------------------------------------ case 3
+def test_nan_run_names_column_and_row(tmp_path: Path) -> None:
+    df = _trial_frame()
+    df.loc[700:711, "E_Fy"] = np.nan  # 12 samples, longer than io.max_gap_samples
+    raw = _write_trial(tmp_path / "rec", df)
+    out = tmp_path / "out" / "T01.parquet"
+    _assert_one_line_error(
+        _torque(raw, out), str(raw), "column E_Fy: row 700",
+        "12 consecutive non-finite value(s) (NaN first)", "at time 0.7 s", "io.gap_policy",
+    )
+    _assert_no_output(out)
+
+
+# ------------------------------------------------------------------ cases 4, 5
+@pytest.mark.parametrize(
+    ("kind", "row"), [("duplicated", 1000), ("decreasing", 1001)]
+)
+def test_bad_timestamps_name_row(tmp_path: Path, kind: str, row: int) -> None:
+    df = _trial_frame()
+    t = df["time"].to_numpy().copy()
+    if kind == "duplicated":
+        t[1000] = t[999]  # a repeated sample
+    else:
+        t[[1000, 1001]] = t[[1001, 1000]]  # two samples written out of order
+    df["time"] = t
+    raw = _write_trial(tmp_path / "rec", df)
+    out = tmp_path / "out" / "T01.parquet"
+    line = _assert_one_line_error(
+        _torque(raw, out), str(raw), f"time: row {row}", f"{kind} timestamp",
+        "strictly increasing",
+    )
+    assert f"time[{row}] = {float(t[row])!r} s" in line
+    _assert_no_output(out)
+
+
+# ------------------------------------------------------------------ case 6
+def test_rate_off_declared_gives_measured_and_declared(tmp_path: Path) -> None:
+    df = _trial_frame(rate_hz=950.0)  # 5% slow clock, sidecar still says 1000 Hz
+    raw = _write_trial(tmp_path / "rec", df, rate_hz=RATE_HZ)
+    out = tmp_path / "out" / "T01.parquet"
+    _assert_one_line_error(
+        _torque(raw, out), str(raw), "measured sample rate 950 Hz",
+        "declared sample_rate_hz 1000 Hz", "by 5%", "(tolerance 1%)", "sample_rate_hz",
+    )
+    _assert_no_output(out)
+
+
+# ------------------------------------------------------------------ case 11
+def test_unknown_scenario_names_scenario_and_fix(tmp_path: Path) -> None:
+    raw = _write_trial(tmp_path / "rec", _trial_frame(), scenario="Sc9")
+    torque_out = tmp_path / "torque" / "T01.parquet"
+    proc = _torque(raw, torque_out)
+    if proc.returncode != 0:  # rejected at import: as good as at segmentation
+        _assert_one_line_error(proc, "Sc9")
+        _assert_no_output(torque_out)
+        return
+    seg_out = tmp_path / "segments" / "T01.csv"
+    proc = _hapsal(
+        "segment", "--study", "hhi", "--params-json", json.dumps(CONFIG["segmentation"]),
+        "--inputs", str(torque_out), "--outputs", str(seg_out), cwd=tmp_path,
+    )
+    _assert_one_line_error(proc, str(torque_out), "'Sc9'", "scenario' in the trial's sidecar")
+    assert not seg_out.exists() and not seg_out.parent.exists()
+
+
+# ------------------------------------------------------------------ workflow copies
+def _copy_repo(dst: Path) -> Path:
+    dst.mkdir(parents=True, exist_ok=True)
+    for name in ("Snakefile", "workflow", "config", "docs"):
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dst / name)
+        else:
+            shutil.copy2(src, dst / name)
+    (dst / "raw").mkdir()
+    return dst
+
+
+def _snakemake(cwd: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        ["nice", "-n", "10", *SNAKEMAKE, "--configfile", TEST_CONFIG, *args],
+        cwd=cwd, capture_output=True, text=True, timeout=timeout,
+    )
+
+
+def _dry_run_fails(cwd: Path, *phrases: str, extra: tuple[str, ...] = ()) -> str:
+    proc = _snakemake(cwd, "-n", "--cores", "1", *extra)
+    text = proc.stdout + proc.stderr
+    assert proc.returncode != 0, text
+    for phrase in phrases:
+        assert phrase in text, f"{phrase!r} not in:\n{text}"
+    assert not (cwd / "results").exists()
+    return text
+
+
+def _add_sheet_row(work: Path, row: str) -> None:
+    sheet = work / "config/test/subjects.tsv"
+    sheet.write_text(sheet.read_text().rstrip("\n") + "\n" + row + "\n")
+
+
+def test_dry_run_of_the_clean_copy_succeeds(tmp_path: Path) -> None:
+    """Control for cases 7-10: the unmodified copy plans its jobs."""
+    work = _copy_repo(tmp_path)
+    proc = _snakemake(work, "-n", "--cores", "1")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "simulate_hhi" in proc.stdout
+
+
+# ------------------------------------------------------------------ case 7
+@pytest.mark.parametrize("state", ["missing", "empty", "partial"])
+def test_recorded_subject_without_files(tmp_path: Path, state: str) -> None:
+    work = _copy_repo(tmp_path)
+    folder = work / "recorded" / "R01"
+    if state in ("empty", "partial"):
+        folder.mkdir(parents=True)
+    if state == "partial":  # T01 present, T02 of the trial plan missing
+        _write_trial(folder, _trial_frame(n=10))
+    _add_sheet_row(work, "R01\thhi\tmain\trecorded\t\trecorded/R01")
+    if state == "partial":
+        _dry_run_fails(work, "subject R01", "no file T02.parquet/.csv/.mat", "Fix:")
+    else:
+        _dry_run_fails(
+            work, "subject R01", "folder 'recorded/R01' is missing or empty",
+            "Fix: copy the recorded trials there",
+        )
+
+
+# ------------------------------------------------------------------ cases 1-6 in the DAG
+def test_failed_torque_job_leaves_no_partial_outputs(tmp_path: Path) -> None:
+    """A recorded subject whose T02 is bad: the job fails and T01's outputs are removed.
+
+    ``hapsal torque`` writes trial by trial, so T01 is on disk when T02 fails; Snakemake
+    must delete the failed job's outputs, and the log holds the one-line error.
+    """
+    work = _copy_repo(tmp_path)
+    folder = work / "recorded" / "R01"
+    _write_trial(folder, _trial_frame(), name="T01")
+    _write_trial(folder, _trial_frame(rate_hz=950.0), name="T02")
+    _add_sheet_row(work, "R01\thhi\tmain\trecorded\t\trecorded/R01")
+    proc = _snakemake(work, "--cores", "1", "results/hhi/torque/R01/T01.parquet")
+    assert proc.returncode != 0, proc.stdout + proc.stderr
+    assert "Error in rule torque_hhi" in proc.stdout + proc.stderr
+    out_dir = work / "results/hhi/torque/R01"
+    assert not out_dir.exists() or sorted(p.name for p in out_dir.iterdir()) == []
+    log = (work / "results/logs/torque_hhi/R01.log").read_text()
+    lines = [ln for ln in log.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("hapsal: error: recorded/R01/T02.parquet:")
+    assert "declared sample_rate_hz 1000 Hz" in lines[0] and "Fix:" in lines[0]
+
+
+# ------------------------------------------------------------------ case 8
+def test_raw_folder_without_subject_row(tmp_path: Path) -> None:
+    work = _copy_repo(tmp_path)
+    _write_trial(work / "raw/hhi/S77", _trial_frame(n=10))
+    _dry_run_fails(
+        work, "raw/hhi/S77: has trial files but no row in config/test/subjects.tsv",
+        "Fix: add a row for subject 'S77'",
+    )
+
+
+# ------------------------------------------------------------------ case 9
+def test_duplicate_subject_id(tmp_path: Path) -> None:
+    work = _copy_repo(tmp_path)
+    _add_sheet_row(work, "S01\thhi\tmain\tsimulated\t1099\t")
+    _dry_run_fails(
+        work, "column 'subject': duplicate id(s) S01", "Fix: give every subject a unique id"
+    )
+
+
+# ------------------------------------------------------------------ case 10
+@pytest.mark.parametrize(
+    ("override", "instance", "problem"),
+    [
+        (
+            {"classification": {"models": {"rf": {"n_estimators": 0}}}},
+            "['classification']['models']['rf']['n_estimators']",
+            "0 is less than the minimum of 1",
+        ),
+        (
+            {"twin_hhi": {"sample_rate_hz": -1000}},
+            "['twin_hhi']['sample_rate_hz']",
+            "-1000 is less than the minimum of 100",
+        ),
+    ],
+    ids=["rf_n_estimators_0", "twin_hhi_sample_rate_negative"],
+)
+def test_config_value_outside_schema(
+    tmp_path: Path, override: dict, instance: str, problem: str
+) -> None:
+    work = _copy_repo(tmp_path)
+    (work / "bad.yaml").write_text(yaml.safe_dump(override))
+    _dry_run_fails(
+        work, "Error validating config file", problem, f"On instance{instance}",
+        extra=("--configfile", TEST_CONFIG, "bad.yaml"),
+    )
+
+
+# ------------------------------------------------------------------ case 12
+TARGET = "results/hhi/torque/S01/T01.parquet"
+
+
+def _digests(work: Path) -> dict[str, str]:
+    """sha256 of every output under raw/ and results/ (logs and benchmarks hold times).
+
+    Hidden ``.<name>.*.tmp`` files of the atomic writer are skipped: a kill -9 inside a
+    write may leave one, and it is never an output.
+    """
+    files = sorted(
+        p for top in ("raw", "results") for p in (work / top).rglob("*")
+        if p.is_file() and "logs" not in p.parts and "benchmarks" not in p.parts
+        and not (p.name.startswith(".") and p.name.endswith(".tmp"))
+    )
+    return {str(p.relative_to(work)): hashlib.sha256(p.read_bytes()).hexdigest() for p in files}
+
+
+@pytest.mark.slow
+def test_killed_run_resumes_to_same_bytes(tmp_path: Path) -> None:
+    clean = _copy_repo(tmp_path / "clean")
+    proc = _snakemake(clean, "--cores", "1", TARGET)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    reference = _digests(clean)
+    assert TARGET in reference and "raw/hhi/S01/T02.parquet" in reference
+
+    work = _copy_repo(tmp_path / "killed")
+    run = subprocess.Popen(
+        ["nice", "-n", "10", *SNAKEMAKE, "--configfile", TEST_CONFIG, "--cores", "1", TARGET],
+        cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    # Kill once the twin has written its first trial but not the second: mid-job.
+    first = work / "raw/hhi/S01/T01.parquet"
+    deadline = time.monotonic() + 60
+    try:
+        while not first.exists() and run.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert run.poll() is None, "the simulate job finished before it could be killed"
+        assert first.exists(), "the simulate job wrote nothing within 60 s"
+        os.killpg(run.pid, signal.SIGKILL)  # the job's shell and hapsal share the group
+    finally:
+        if run.poll() is None:
+            try:
+                os.killpg(run.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        run.wait()
+    assert not (work / "raw/hhi/S01/T02.parquet").exists(), "job was not killed mid-way"
+    assert not (work / TARGET).exists()
+    assert list((work / ".snakemake/incomplete").glob("*")), "killed job not marked incomplete"
+
+    # A kill -9 leaves Snakemake's lock behind; Snakemake says so and names --unlock.
+    locked = _snakemake(work, "--rerun-incomplete", "--cores", "1", TARGET)
+    assert locked.returncode != 0
+    assert "--unlock" in locked.stdout + locked.stderr
+    unlock = _snakemake(work, "--unlock", "--cores", "1", TARGET)
+    assert unlock.returncode == 0, unlock.stdout + unlock.stderr
+    resume = _snakemake(work, "--rerun-incomplete", "--cores", "1", TARGET)
+    assert resume.returncode == 0, resume.stdout + resume.stderr
+    assert _digests(work) == reference
