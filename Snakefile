@@ -13,9 +13,20 @@ min_version("9.0")
 
 
 configfile: "config/config.yaml"
+configfile: "config/sections/io.yaml"
+configfile: "config/sections/twin_hhi.yaml"
+configfile: "config/sections/segmentation.yaml"
+configfile: "config/sections/classification.yaml"
+configfile: "config/sections/twin_hri.yaml"
+configfile: "config/sections/statistics.yaml"
 
 
 report: "workflow/report/workflow.rst"
+
+
+# common.smk prepends the running interpreter's bin/ so the rules find `hapsal`.
+envvars:
+    "PATH",
 
 
 include: "workflow/rules/common.smk"

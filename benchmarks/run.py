@@ -554,10 +554,9 @@ def print_stages(res: dict[str, Any], bench_dir: Path) -> None:
 # ============================================================== 4. scaling
 def load_config(path: Path) -> dict:
     """The workflow config (``config/config.yaml``)."""
-    import yaml
+    from hapsal.config import load_workflow_config
 
-    with open(path, encoding="utf-8") as fh:
-        cfg = yaml.safe_load(fh)
+    cfg = load_workflow_config(path)
     for key in ("twin_hhi", "hhi", "io", "segmentation", "features", "classification"):
         if key not in cfg:
             raise ValueError(f"{path}: missing section '{key}'; the scaling benchmark runs "

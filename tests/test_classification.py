@@ -327,7 +327,7 @@ def test_config_section_is_valid_and_usable():
     assert (rf.n_estimators, rf.criterion, rf.max_depth) == (100, "entropy", None)
     hhi_trials = [f"T{i:02d}" for i in range(1, 13)]
     assert split_trial_ids(hhi_trials, cls["hhi"]["test_trials"])[1] == [
-        "T03", "T06", "T09", "T12"]
+        "T04", "T08", "T10", "T11"]
     hri_trials = [f"T{i:02d}" for i in range(1, 33)]
     assert len(split_trial_ids(hri_trials, cls["hri"]["test_trials"])[1]) == 8
     df = pd.DataFrame({"subject": "A", "trial": "T01", "x": range(100)})

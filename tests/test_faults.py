@@ -26,12 +26,13 @@ import pandas as pd
 import pytest
 import yaml
 
+from hapsal.config import load_workflow_config
 from hapsal.io.schema import CANONICAL_UNITS, required_columns
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 TEST_CONFIG = "config/test/config.yaml"
-CONFIG = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+CONFIG = load_workflow_config(ROOT / "config/config.yaml")
 IO_JSON = json.dumps(CONFIG["io"])
 RATE_HZ = 1000.0
 N_SAMPLES = 2000
@@ -334,12 +335,12 @@ def test_duplicate_subject_id(tmp_path: Path) -> None:
     [
         (
             {"classification": {"models": {"rf": {"n_estimators": 0}}}},
-            "['classification']['models']['rf']['n_estimators']",
+            "classification.models.rf.n_estimators",
             "0 is less than the minimum of 1",
         ),
         (
             {"twin_hhi": {"sample_rate_hz": -1000}},
-            "['twin_hhi']['sample_rate_hz']",
+            "twin_hhi.sample_rate_hz",
             "-1000 is less than the minimum of 100",
         ),
     ],
@@ -351,7 +352,7 @@ def test_config_value_outside_schema(
     work = _copy_repo(tmp_path)
     (work / "bad.yaml").write_text(yaml.safe_dump(override))
     _dry_run_fails(
-        work, "Error validating config file", problem, f"On instance{instance}",
+        work, f"config: {instance}: {problem}. Fix: correct `{instance}`",
         extra=("--configfile", TEST_CONFIG, "bad.yaml"),
     )
 

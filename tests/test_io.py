@@ -45,7 +45,7 @@ def make_sidecar(study: str = "hhi", units: dict | None = None) -> dict:
         "study": study,
         "subject": "s01",
         "trial": "t01",
-        "scenario": "HT",
+        "scenario": "Sc4" if study == "hhi" else "TS1",
         "sample_rate_hz": RATE[study],
         "units": dict(units)
         if units is not None
@@ -119,7 +119,7 @@ def test_load_trial_parquet_roundtrip(tmp_path, io_cfg):
     assert list(frame.columns) == required_columns("hhi")
     assert all(frame.dtypes == np.float64)
     np.testing.assert_array_equal(frame.to_numpy(), df.to_numpy())
-    assert meta["scenario"] == "HT" and meta["interpolated_gaps"] == []
+    assert meta["scenario"] == "Sc4" and meta["interpolated_gaps"] == []
     assert meta["units"]["E_Tx"] == "N*m"
 
 
@@ -371,7 +371,7 @@ def test_bad_sidecar_rotation(tmp_path):
     atomic.write_json(side, path)
     with pytest.raises(HapsalInputError, match=r"missing key\(s\) \['scenario'\]"):
         readers.read_sidecar(path)
-    side["scenario"] = "HT"
+    side["scenario"] = "Sc4"
     atomic.write_json(side, path)
     meta = readers.read_sidecar(tmp_path / "trial.csv")  # trial path -> sibling .json
     assert meta["sensors"]["E"]["position_m"] == [0.0, 0.0, 0.17]
@@ -458,3 +458,12 @@ def test_failed_write_leaves_no_file(tmp_path, monkeypatch):
     with pytest.raises(KeyboardInterrupt):
         atomic.write_csv(df, tmp_path / "out" / "t.csv")
     assert os.listdir(target.parent) == ["t.parquet"]
+
+
+def test_unknown_scenario_in_sidecar(tmp_path, io_cfg):
+    side = make_sidecar()
+    side["scenario"] = "Sc9"
+    path = write_trial(tmp_path, make_frame("hhi"), sidecar=side)
+    with pytest.raises(HapsalInputError, match=r"trial.json: scenario: unknown hhi scenario "
+                       r"'Sc9'. Fix: use one of Sc1, Sc2"):
+        readers.load_trial(path, "hhi", io_cfg)

@@ -128,3 +128,10 @@ def test_two_runs_give_identical_bytes(tiny_run: Path, tmp_path_factory) -> None
     a = (tiny_run / "results/MANIFEST.tsv").read_text()
     b = (second / "results/MANIFEST.tsv").read_text()
     assert a == b
+
+
+def test_slurm_profile_dry_runs(tmp_path) -> None:
+    work = _copy_repo(tmp_path)
+    shutil.copytree(ROOT / "profiles", work / "profiles")
+    proc = _snakemake(work, "--profile", "profiles/slurm", "-n")
+    assert "simulate_hhi" in proc.stdout

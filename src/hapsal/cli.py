@@ -18,8 +18,6 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-import yaml
-
 
 class CliError(SystemExit):
     """Exit with one clear line on stderr (no traceback) and status 2."""
@@ -37,10 +35,12 @@ def _section(args: argparse.Namespace, name: str) -> dict:
     path = Path(args.config)
     if not path.exists():
         raise CliError(f"{path}: config file not found. Fix: pass --config or --params-json.")
-    with open(path) as fh:
-        cfg = yaml.safe_load(fh) or {}
+    from hapsal.config import load_workflow_config
+
+    cfg = load_workflow_config(path)
     if name not in cfg:
-        raise CliError(f"{path}: no section '{name}'. Fix: add it (see config/config.yaml).")
+        raise CliError(f"{path}: no section '{name}' (nor config/sections/{name}.yaml). "
+                       "Fix: add it or pass --params-json.")
     return cfg[name]
 
 
@@ -130,8 +130,10 @@ def cmd_torque(args: argparse.Namespace) -> None:
 
     io_cfg = _section(args, "io")
     partners = PARTNERS[args.study]
-    for raw_path, out_path in _pairs(args.inputs, args.outputs):
-        raw, meta = load_trial(Path(raw_path), args.study, io_cfg)
+    pairs = _pairs(args.inputs, args.outputs)
+    # Validate every input before writing anything, so a bad trial leaves no outputs.
+    loaded = [load_trial(Path(raw_path), args.study, io_cfg) for raw_path, _ in pairs]
+    for (raw_path, out_path), (raw, meta) in zip(pairs, loaded, strict=True):
         table = torque_table(raw, meta["sensors"], partners)
         write_parquet(table, out_path)
         side = {

@@ -2,20 +2,6 @@
 # (trial split 8/4), SVM and MLP on WPB, leave-one-subject-out on WPB (one job per fold),
 # MDI ranking and forward selection (one job per subset size), bootstrap CIs and McNemar.
 
-CLS = config["classification"]
-FEATURE_SETS = ["FSB", "FPB", "TSB", "TPB", "WSB", "WPB"]
-ALT_MODELS = ["svm", "mlp"]
-FORWARD_N = list(range(1, CLS["hhi"]["forward_max"] + 1))
-HHI_RATE = CLS["hhi"]["rate_hz"]  # null = full recording rate
-RUN_OUTPUTS = ["predictions.parquet", "metrics.json", "confusion.csv"]
-
-
-def run_files(prefix, extra=()):
-    names = RUN_OUTPUTS + list(extra)
-    return [f"{prefix}/{n}" for n in names] + [
-        f"{prefix}/{n}.prov.json" for n in RUN_OUTPUTS
-    ]
-
 
 rule dataset_hhi:
     input:
@@ -25,6 +11,8 @@ rule dataset_hhi:
         prov="results/hhi/dataset.parquet.prov.json",
     log:
         "results/logs/dataset_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=6000,
@@ -33,7 +21,7 @@ rule dataset_hhi:
         rate=f"--rate-hz {HHI_RATE}" if HHI_RATE else "",
         source=config["hhi"]["sample_rate_hz"],
     shell:
-        "{HAPSAL} dataset --inputs {input} --source-rate-hz {params.source} {params.rate}"
+        "hapsal dataset --inputs {input} --source-rate-hz {params.source} {params.rate}"
         " --out {output.data} > {log} 2>&1"
 
 
@@ -48,6 +36,8 @@ rule train_rf_hhi:
         "results/benchmarks/train_rf_hhi/{fset}.tsv"
     wildcard_constraints:
         fset="|".join(FEATURE_SETS),
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=4000,
@@ -55,7 +45,7 @@ rule train_rf_hhi:
     params:
         cfg=lambda w: section("classification"),
     shell:
-        "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set {wildcards.fset} --model rf"
         " --out-dir results/hhi/classification/{wildcards.fset}_rf > {log} 2>&1"
 
@@ -71,6 +61,8 @@ rule train_alt_hhi:
         "results/benchmarks/train_alt_hhi/{model}.tsv"
     wildcard_constraints:
         model="|".join(ALT_MODELS),
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=4000,
@@ -78,7 +70,7 @@ rule train_alt_hhi:
     params:
         cfg=lambda w: section("classification"),
     shell:
-        "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model {wildcards.model}"
         " --out-dir results/hhi/classification/WPB_{wildcards.model} > {log} 2>&1"
 
@@ -92,6 +84,8 @@ rule loso_fold_hhi:
         "results/logs/loso_fold_hhi/{subject}.log",
     benchmark:
         "results/benchmarks/loso_fold_hhi/{subject}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=4000,
@@ -99,7 +93,7 @@ rule loso_fold_hhi:
     params:
         cfg=lambda w: section("classification"),
     shell:
-        "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model rf --held-out {wildcards.subject}"
         " --out-dir results/hhi/loso/{wildcards.subject} > {log} 2>&1"
 
@@ -114,6 +108,8 @@ rule forward_hhi:
         "results/logs/forward_hhi/{n}.log",
     benchmark:
         "results/benchmarks/forward_hhi/{n}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=4000,
@@ -121,28 +117,9 @@ rule forward_hhi:
     params:
         cfg=lambda w: section("classification"),
     shell:
-        "{HAPSAL} train-eval --study hhi --params-json {params.cfg:q} --dataset {input.data}"
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input.data}"
         " --features-list {input.ranking} --n-features {wildcards.n} --model rf"
         " --out-dir results/hhi/forward/{wildcards.n} > {log} 2>&1"
-
-
-HHI_RUNS = (
-    {f"{s}_rf": f"results/hhi/classification/{s}_rf" for s in FEATURE_SETS}
-    | {f"WPB_{m}": f"results/hhi/classification/WPB_{m}" for m in ALT_MODELS}
-    | {f"L1O_{s}": f"results/hhi/loso/{s}" for s in HHI_SUBJECTS}
-    | {f"forward_{n}": f"results/hhi/forward/{n}" for n in FORWARD_N}
-)
-MCNEMAR_PAIRS = [
-    "WPB_rf:WSB_rf",
-    "FPB_rf:FSB_rf",
-    "TPB_rf:TSB_rf",
-    "WSB_rf:FSB_rf",
-    "WSB_rf:TSB_rf",
-    "WPB_rf:FPB_rf",
-    "WPB_rf:TPB_rf",
-    "WPB_rf:WPB_svm",
-    "WPB_rf:WPB_mlp",
-]
 
 
 rule compare_hhi:
@@ -157,6 +134,8 @@ rule compare_hhi:
         ],
     log:
         "results/logs/compare_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=3000,
@@ -166,7 +145,7 @@ rule compare_hhi:
         names=" ".join(HHI_RUNS),
         pairs=" ".join(MCNEMAR_PAIRS),
     shell:
-        "{HAPSAL} compare --params-json {params.cfg:q} --names {params.names}"
+        "hapsal compare --params-json {params.cfg:q} --names {params.names}"
         " --predictions {input} --pairs {params.pairs} --out-dir results/hhi/compare"
         " > {log} 2>&1"
 
@@ -190,6 +169,8 @@ rule summarize_hhi:
         mcnemar_md="results/tables/mcnemar_hhi.md",
     log:
         "results/logs/summarize_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -198,14 +179,6 @@ rule summarize_hhi:
         names=" ".join(HHI_RUNS),
         dirs=" ".join(HHI_RUNS.values()),
     shell:
-        "{HAPSAL} summarize-hhi --names {params.names} --dirs {params.dirs}"
+        "hapsal summarize-hhi --names {params.names} --dirs {params.dirs}"
         " --ci {input.ci} --mcnemar {input.mcnemar} --mdi {input.mdi}"
         " --out-dir results/tables > {log} 2>&1"
-
-
-def chapter2_targets():
-    return [
-        "results/tables/segmentation_agreement_hhi.csv",
-        "results/tables/classification_hhi.csv",
-        *chapter2_figures(),
-    ]

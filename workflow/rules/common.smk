@@ -2,17 +2,48 @@
 # per-stage config sections passed to the `hapsal` command line.
 
 import json
+import os
 import sys
 from pathlib import Path
 
+import jsonschema
 import pandas as pd
 from snakemake.utils import validate
 
-validate(config, schema="../schemas/config.schema.yaml")
+# The rules call the package's `hapsal` command from the environment running Snakemake.
+os.environ["PATH"] = (
+    f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"
+)
 
-# The rules call the package's own command line from the running interpreter's env.
-_bin = Path(sys.executable).parent / "hapsal"
-HAPSAL = str(_bin) if _bin.exists() else f"{sys.executable} -m hapsal.cli"
+
+def _validation_error(exc):
+    """The jsonschema error behind Snakemake's WorkflowError, if any."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        seen.add(id(exc))
+        if isinstance(exc, jsonschema.ValidationError):
+            return exc
+        inner = [a for a in getattr(exc, "args", ()) if isinstance(a, BaseException)]
+        exc = inner[0] if inner else (exc.__cause__ or exc.__context__)
+    return None
+
+
+def validate_or_explain(data, schema, what):
+    """Schema validation with one line naming the key, the problem and the fix."""
+    try:
+        validate(data, schema=schema)
+    except Exception as exc:
+        err = _validation_error(exc)
+        if err is None:
+            raise
+        key = ".".join(str(p) for p in err.absolute_path) or "<top level>"
+        raise ValueError(
+            f"{what}: {key}: {err.message}. Fix: correct `{key}` "
+            f"(allowed values: workflow/schemas/{Path(schema).name} and sections/)."
+        ) from None
+
+
+validate_or_explain(config, "../schemas/config.schema.yaml", "config")
 
 
 def _fail(message):
@@ -24,7 +55,7 @@ def load_subject_sheet(path):
     if not Path(path).exists():
         _fail(f"{path}: subject sheet not found. Fix: set `subjects:` in the config.")
     sheet = pd.read_csv(path, sep="\t", dtype=str, keep_default_na=False, comment="#")
-    validate(sheet, schema="../schemas/subjects.schema.yaml")
+    validate_or_explain(sheet, "../schemas/subjects.schema.yaml", str(path))
     dup = sheet["subject"][sheet["subject"].duplicated()].unique()
     if len(dup):
         _fail(
@@ -146,3 +177,148 @@ def all_targets():
     if stage_on("report"):
         targets += report_targets()
     return targets
+
+
+# ---------------------------------------------------------------- classification
+CLS = config["classification"]
+FEATURE_SETS = ["FSB", "FPB", "TSB", "TPB", "WSB", "WPB"]
+ALT_MODELS = ["svm", "mlp"]
+FORWARD_N = list(range(1, CLS["hhi"]["forward_max"] + 1))
+HHI_RATE = CLS["hhi"]["rate_hz"]  # null = full recording rate
+RUN_OUTPUTS = ["predictions.parquet", "metrics.json", "confusion.csv"]
+
+
+def run_files(prefix, extra=()):
+    names = RUN_OUTPUTS + list(extra)
+    return [f"{prefix}/{n}" for n in names] + [
+        f"{prefix}/{n}.prov.json" for n in RUN_OUTPUTS
+    ]
+
+
+HHI_RUNS = (
+    {f"{s}_rf": f"results/hhi/classification/{s}_rf" for s in FEATURE_SETS}
+    | {f"WPB_{m}": f"results/hhi/classification/WPB_{m}" for m in ALT_MODELS}
+    | {f"L1O_{s}": f"results/hhi/loso/{s}" for s in HHI_SUBJECTS}
+    | {f"forward_{n}": f"results/hhi/forward/{n}" for n in FORWARD_N}
+)
+MCNEMAR_PAIRS = [
+    "WPB_rf:WSB_rf",
+    "FPB_rf:FSB_rf",
+    "TPB_rf:TSB_rf",
+    "WSB_rf:FSB_rf",
+    "WSB_rf:TSB_rf",
+    "WPB_rf:FPB_rf",
+    "WPB_rf:TPB_rf",
+    "WPB_rf:WPB_svm",
+    "WPB_rf:WPB_mlp",
+]
+
+
+def chapter2_targets():
+    return [
+        "results/tables/segmentation_agreement_hhi.csv",
+        "results/tables/classification_hhi.csv",
+        *chapter2_figures(),
+    ]
+
+
+# ---------------------------------------------------------------- hri
+from hapsal.twin.hri import training_plan, validation_plan
+
+HRI_TRAIN_PLAN = training_plan(config["twin_hri"])
+HRI_VALID_PLAN = validation_plan(config["twin_hri"])
+HRI_TRAIN_TRIALS = [t for t, _ in HRI_TRAIN_PLAN]
+HRI_VALID_TRIALS = [t for t, _, _ in HRI_VALID_PLAN]
+HRI_TRAIN_SUBJECTS = subjects("hri", experiment="training")
+HRI_VALID_SUBJECTS = subjects("hri", experiment="validation")
+HRI_RATE = config["twin_hri"]["sample_rate_hz"]
+
+
+def _sim_outputs(trials):
+    return {
+        kind: expand(f"raw/hri/{{{{subject}}}}/{{trial}}.{ext}", trial=trials)
+        for kind, ext in (
+            ("parquet", "parquet"),
+            ("sidecar", "json"),
+            ("truth", "truth.csv"),
+        )
+    }
+
+
+def chapter3_targets():
+    if not HRI_TRAIN_SUBJECTS:
+        return []
+    targets = [
+        "results/tables/segmentation_agreement_hri.csv",
+        "results/hri/compare/ci.csv",
+    ]
+    if HRI_VALID_SUBJECTS:
+        targets += ["results/tables/anova_hri.csv"]
+    return targets + chapter3_figures()
+
+
+# ---------------------------------------------------------------- figures
+FIG = "results/figures"
+
+
+def _fig(name):
+    return [f"results/figures/{name}.png", f"results/figures/{name}.pdf"]
+
+
+def _first_trial(scenario):
+    return next(t for t, s in HHI_SCENARIO.items() if s == scenario)
+
+
+FIG25_SUBJECT = HHI_SUBJECTS[0] if HHI_SUBJECTS else None
+FIG25_TRIALS = [_first_trial(s) for s in ("Sc4", "Sc5") if s in HHI_SCENARIO.values()]
+
+
+def chapter2_figures():
+    figs = _fig("fig2_7_force_sets") + _fig("fig2_13_selected_subsets")
+    if FIG25_SUBJECT and len(FIG25_TRIALS) == 2:
+        figs += _fig("fig2_5_wrench_patterns")
+    return figs
+
+
+def hri_fig39_trials():
+    """First C3 trial of ES1, ES2 and ES3 of the first validation subject."""
+    if not HRI_VALID_SUBJECTS:
+        return []
+    s = HRI_VALID_SUBJECTS[0]
+    picks = []
+    for es in ("ES1", "ES2", "ES3"):
+        for t, sc, c in HRI_VALID_PLAN:
+            if sc == es and c == "C3":
+                picks.append(f"raw/hri/{s}/{t}.parquet")
+                break
+    return picks
+
+
+def chapter3_figures():
+    if not (HRI_TRAIN_SUBJECTS and HRI_VALID_SUBJECTS):
+        return []
+    return _fig("fig3_7_confusion")
+
+
+# ---------------------------------------------------------------- report
+def all_targets_without_report():
+    targets = []
+    if HHI_SUBJECTS:
+        targets += expand(
+            "results/hhi/torque/{subject}/{trial}.parquet",
+            subject=HHI_SUBJECTS,
+            trial=HHI_TRIALS,
+        )
+        if stage_on("chapter2"):
+            targets += chapter2_targets()
+    if stage_on("chapter3"):
+        targets += chapter3_targets()
+    return targets
+
+
+def report_targets():
+    return [
+        "results/paper_comparison.md",
+        "results/MANIFEST.tsv",
+        "results/provenance/config_used.yaml",
+    ]

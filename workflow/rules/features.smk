@@ -15,6 +15,8 @@ rule features_hhi:
         "results/logs/features_hhi/{subject}.log",
     benchmark:
         "results/benchmarks/features_hhi/{subject}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=3000,
@@ -22,5 +24,5 @@ rule features_hhi:
     params:
         cfg=lambda w: section("features"),
     shell:
-        "{HAPSAL} features --study hhi --params-json {params.cfg:q} --torque {input.table}"
+        "hapsal features --study hhi --params-json {params.cfg:q} --torque {input.table}"
         " --segments {input.segments} --out {output.features} > {log} 2>&1"

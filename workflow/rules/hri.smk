@@ -2,27 +2,6 @@
 # torque/segmentation/feature stages, the WH/CD/CP random forest (24/8 trial split), then
 # the validation experiments (ES1-ES3 x C1-C3 x 2) with that forest running online in C3.
 
-from hapsal.twin.hri import training_plan, validation_plan
-
-HRI_TRAIN_PLAN = training_plan(config["twin_hri"])
-HRI_VALID_PLAN = validation_plan(config["twin_hri"])
-HRI_TRAIN_TRIALS = [t for t, _ in HRI_TRAIN_PLAN]
-HRI_VALID_TRIALS = [t for t, _, _ in HRI_VALID_PLAN]
-HRI_TRAIN_SUBJECTS = subjects("hri", experiment="training")
-HRI_VALID_SUBJECTS = subjects("hri", experiment="validation")
-HRI_RATE = config["twin_hri"]["sample_rate_hz"]
-
-
-def _sim_outputs(trials):
-    return {
-        kind: expand(f"raw/hri/{{{{subject}}}}/{{trial}}.{ext}", trial=trials)
-        for kind, ext in (
-            ("parquet", "parquet"),
-            ("sidecar", "json"),
-            ("truth", "truth.csv"),
-        )
-    }
-
 
 rule simulate_hri_training:
     output:
@@ -33,6 +12,8 @@ rule simulate_hri_training:
         "results/benchmarks/simulate_hri_training/{subject}.tsv"
     wildcard_constraints:
         subject="|".join(subjects("hri", "training", "simulated")) or "NO_SUBJECT",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -41,7 +22,7 @@ rule simulate_hri_training:
         cfg=lambda w: section("twin_hri"),
         seed=lambda w: seed_of(w.subject),
     shell:
-        "{HAPSAL} simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
+        "hapsal simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --experiment training"
         " --out-dir raw/hri/{wildcards.subject} > {log} 2>&1"
 
@@ -57,6 +38,8 @@ rule simulate_hri_validation:
         "results/benchmarks/simulate_hri_validation/{subject}.tsv"
     wildcard_constraints:
         subject="|".join(subjects("hri", "validation", "simulated")) or "NO_SUBJECT",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1500,
@@ -65,7 +48,7 @@ rule simulate_hri_validation:
         cfg=lambda w: section("twin_hri"),
         seed=lambda w: seed_of(w.subject),
     shell:
-        "{HAPSAL} simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
+        "hapsal simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --experiment validation --model {input.model}"
         " --out-dir raw/hri/{wildcards.subject} > {log} 2>&1"
 
@@ -84,6 +67,8 @@ rule torque_hri:
         "results/logs/torque_hri/{subject}.log",
     benchmark:
         "results/benchmarks/torque_hri/{subject}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -91,7 +76,7 @@ rule torque_hri:
     params:
         cfg=lambda w: section("io"),
     shell:
-        "{HAPSAL} torque --study hri --params-json {params.cfg:q}"
+        "hapsal torque --study hri --params-json {params.cfg:q}"
         " --inputs {input.raw} --outputs {output.table} > {log} 2>&1"
 
 
@@ -106,6 +91,8 @@ rule segment_hri:
         ),
     log:
         "results/logs/segment_hri/{subject}.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -118,7 +105,7 @@ rule segment_hri:
             else ""
         ),
     shell:
-        "{HAPSAL} segment --study hri --params-json {params.cfg:q} {params.annotations}"
+        "hapsal segment --study hri --params-json {params.cfg:q} {params.annotations}"
         " --inputs {input.table} --outputs {output.segments} > {log} 2>&1"
 
 
@@ -144,6 +131,8 @@ rule segmentation_agreement_hri:
         md="results/tables/segmentation_agreement_hri.md",
     log:
         "results/logs/segmentation_agreement_hri.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -151,7 +140,7 @@ rule segmentation_agreement_hri:
     params:
         classes=" ".join(config["classification"]["hri"]["classes"]),
     shell:
-        "{HAPSAL} agreement --torque {input.table} --segments {input.segments}"
+        "hapsal agreement --torque {input.table} --segments {input.segments}"
         " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"
 
 
@@ -167,6 +156,8 @@ rule features_hri:
         features="results/hri/features/{subject}.parquet",
     log:
         "results/logs/features_hri/{subject}.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -174,7 +165,7 @@ rule features_hri:
     params:
         cfg=lambda w: section("features"),
     shell:
-        "{HAPSAL} features --study hri --params-json {params.cfg:q} --torque {input.table}"
+        "hapsal features --study hri --params-json {params.cfg:q} --torque {input.table}"
         " --segments {input.segments} --out {output.features} > {log} 2>&1"
 
 
@@ -185,12 +176,16 @@ rule dataset_hri:
         "results/hri/dataset.parquet",
     log:
         "results/logs/dataset_hri.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=2000,
         runtime=5,
+    params:
+        rate=HRI_RATE,
     shell:
-        "{HAPSAL} dataset --inputs {input} --source-rate-hz {HRI_RATE}"
+        "hapsal dataset --inputs {input} --source-rate-hz {params.rate}"
         " --out {output} > {log} 2>&1"
 
 
@@ -203,6 +198,8 @@ rule train_rf_hri:
         "results/logs/train_rf_hri.log",
     benchmark:
         "results/benchmarks/train_rf_hri/WPB.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=3000,
@@ -210,7 +207,7 @@ rule train_rf_hri:
     params:
         cfg=lambda w: section("classification"),
     shell:
-        "{HAPSAL} train-eval --study hri --params-json {params.cfg:q} --dataset {input}"
+        "hapsal train-eval --study hri --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model rf --save-model"
         " --out-dir results/hri/classification/WPB_rf > {log} 2>&1"
 
@@ -223,6 +220,8 @@ rule compare_hri:
         mcnemar="results/hri/compare/mcnemar.csv",
     log:
         "results/logs/compare_hri.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -230,7 +229,7 @@ rule compare_hri:
     params:
         cfg=lambda w: section("classification"),
     shell:
-        "{HAPSAL} compare --params-json {params.cfg:q} --names WPB_rf --predictions {input}"
+        "hapsal compare --params-json {params.cfg:q} --names WPB_rf --predictions {input}"
         " --out-dir results/hri/compare > {log} 2>&1"
 
 
@@ -241,6 +240,8 @@ rule task_metrics_hri:
         "results/hri/task_metrics/{subject}.csv",
     log:
         "results/logs/task_metrics_hri/{subject}.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -248,17 +249,5 @@ rule task_metrics_hri:
     params:
         cfg=lambda w: section("twin_hri"),
     shell:
-        "{HAPSAL} task-metrics --params-json {params.cfg:q} --inputs {input}"
+        "hapsal task-metrics --params-json {params.cfg:q} --inputs {input}"
         " --out {output} > {log} 2>&1"
-
-
-def chapter3_targets():
-    if not HRI_TRAIN_SUBJECTS:
-        return []
-    targets = [
-        "results/tables/segmentation_agreement_hri.csv",
-        "results/hri/compare/ci.csv",
-    ]
-    if HRI_VALID_SUBJECTS:
-        targets += ["results/tables/anova_hri.csv"]
-    return targets + chapter3_figures()

@@ -2,29 +2,6 @@
 # (`snakemake --report results/report.html`).
 
 
-def all_targets_without_report():
-    targets = []
-    if HHI_SUBJECTS:
-        targets += expand(
-            "results/hhi/torque/{subject}/{trial}.parquet",
-            subject=HHI_SUBJECTS,
-            trial=HHI_TRIALS,
-        )
-        if stage_on("chapter2"):
-            targets += chapter2_targets()
-    if stage_on("chapter3"):
-        targets += chapter3_targets()
-    return targets
-
-
-def report_targets():
-    return [
-        "results/paper_comparison.md",
-        "results/MANIFEST.tsv",
-        "results/provenance/config_used.yaml",
-    ]
-
-
 rule paper_comparison:
     input:
         reference=config["paper_reference"],
@@ -42,12 +19,14 @@ rule paper_comparison:
         ),
     log:
         "results/logs/paper_comparison.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=5,
     shell:
-        "{HAPSAL} paper-comparison --reference {input.reference} --results results"
+        "hapsal paper-comparison --reference {input.reference} --results results"
         " --out {output} > {log} 2>&1"
 
 
@@ -58,12 +37,14 @@ rule manifest:
         "results/MANIFEST.tsv",
     log:
         "results/logs/manifest.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
         runtime=10,
     shell:
-        "{HAPSAL} manifest --results results --snakemake-dir .snakemake --out {output}"
+        "hapsal manifest --results results --snakemake-dir .snakemake --out {output}"
         " > {log} 2>&1"
 
 
@@ -81,6 +62,8 @@ rule record_environment:
         ),
     log:
         "results/logs/record_environment.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=500,
@@ -88,5 +71,5 @@ rule record_environment:
     params:
         cfg=lambda w: json.dumps(config, sort_keys=True),
     shell:
-        "{HAPSAL} record-env --config-json {params.cfg:q} --out-dir results/provenance"
+        "hapsal record-env --config-json {params.cfg:q} --out-dir results/provenance"
         " > {log} 2>&1"

@@ -17,6 +17,8 @@ rule segment_hhi:
         "results/logs/segment_hhi/{subject}.log",
     benchmark:
         "results/benchmarks/segment_hhi/{subject}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1500,
@@ -29,7 +31,7 @@ rule segment_hhi:
             else ""
         ),
     shell:
-        "{HAPSAL} segment --study hhi --params-json {params.cfg:q} {params.annotations}"
+        "hapsal segment --study hhi --params-json {params.cfg:q} {params.annotations}"
         " --inputs {input.table} --outputs {output.segments} > {log} 2>&1"
 
 
@@ -60,6 +62,8 @@ rule segmentation_agreement_hhi:
         prov="results/tables/segmentation_agreement_hhi.csv.prov.json",
     log:
         "results/logs/segmentation_agreement_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=2000,
@@ -67,5 +71,5 @@ rule segmentation_agreement_hhi:
     params:
         classes=" ".join(config["classification"]["hhi"]["classes"]),
     shell:
-        "{HAPSAL} agreement --torque {input.table} --segments {input.segments}"
+        "hapsal agreement --torque {input.table} --segments {input.segments}"
         " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"

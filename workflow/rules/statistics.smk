@@ -14,6 +14,8 @@ rule statistics_hri:
         md="results/tables/statistics_hri.md",
     log:
         "results/logs/statistics_hri.log",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -21,5 +23,5 @@ rule statistics_hri:
     params:
         cfg=lambda w: section("statistics"),
     shell:
-        "{HAPSAL} stats-hri --params-json {params.cfg:q} --inputs {input}"
+        "hapsal stats-hri --params-json {params.cfg:q} --inputs {input}"
         " --out-dir results/tables > {log} 2>&1"

@@ -16,6 +16,8 @@ rule torque_hhi:
         "results/logs/torque_hhi/{subject}.log",
     benchmark:
         "results/benchmarks/torque_hhi/{subject}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1500,
@@ -23,5 +25,5 @@ rule torque_hhi:
     params:
         cfg=lambda w: section("io"),
     shell:
-        "{HAPSAL} torque --study hhi --params-json {params.cfg:q}"
+        "hapsal torque --study hhi --params-json {params.cfg:q}"
         " --inputs {input.raw} --outputs {output.table} > {log} 2>&1"

@@ -13,6 +13,8 @@ rule simulate_hhi:
         "results/benchmarks/simulate_hhi/{subject}.tsv"
     wildcard_constraints:
         subject="|".join(HHI_SIMULATED) or "NO_SIMULATED_SUBJECT",
+    conda:
+        "../envs/hapsal.yaml"
     threads: 1
     resources:
         mem_mb=1000,
@@ -22,6 +24,6 @@ rule simulate_hhi:
         seed=lambda w: seed_of(w.subject),
         trials=hhi_trial_args,
     shell:
-        "{HAPSAL} simulate-hhi --params-json {params.cfg:q} --subject {wildcards.subject}"
+        "hapsal simulate-hhi --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --trials {params.trials}"
         " --out-dir raw/hhi/{wildcards.subject} > {log} 2>&1"

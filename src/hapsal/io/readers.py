@@ -30,6 +30,7 @@ from hapsal.io import validate as _validate
 from hapsal.io.schema import (
     CANONICAL_UNITS,
     CTRL_PREFIX,
+    KNOWN_SCENARIOS,
     PARTNERS,
     UNIT_TABLE,
     input_error,
@@ -237,6 +238,11 @@ def read_sidecar(path: Path) -> dict:
     study = meta["study"]
     if study not in PARTNERS:
         raise input_error(spath, "study", f"unknown study {study!r}", f"use {sorted(PARTNERS)}")
+    if meta["scenario"] not in KNOWN_SCENARIOS[study]:
+        raise input_error(
+            spath, "scenario", f"unknown {study} scenario {meta['scenario']!r}",
+            f"use one of {', '.join(KNOWN_SCENARIOS[study])}",
+        )
     rate = meta["sample_rate_hz"]
     if (
         isinstance(rate, bool)

@@ -55,10 +55,18 @@ def _stats_hri(args: argparse.Namespace) -> None:
     # The unit of analysis is a subject's mean of its two repetitions per cell.
     cell = tm.groupby(["subject", "scenario", "condition"], as_index=False)[metrics].mean()
     parts: dict[str, list[pd.DataFrame]] = {"anova": [], "tukey": [], "rm_anova": []}
+    n_subjects = cell["subject"].nunique()
+    # Mauchly's sphericity test (and so the RM-ANOVA) needs more subjects than conditions.
+    rm_ok = n_subjects > cell["condition"].nunique()
     for sc in sorted(cell["scenario"].unique()):
         for m in metrics:
             d = cell[cell["scenario"] == sc]
-            res = analyse(d, dv=m, between="condition", within="condition", subject="subject")
+            res = analyse(d, dv=m, between="condition", within="condition" if rm_ok else None,
+                          subject="subject" if rm_ok else None)
+            if not rm_ok:
+                res["rm_anova"] = pd.DataFrame([{
+                    "note": f"skipped: {n_subjects} subjects, RM-ANOVA needs more subjects "
+                            "than conditions"}])
             for k, df in res.items():
                 parts[k].append(df.assign(scenario=sc, metric=m))
     write_csv(tm, out / "task_metrics_hri.csv")
@@ -105,6 +113,17 @@ def _manifest(args: argparse.Namespace) -> None:
     )
     sm = Path(args.snakemake_dir)
     rule_of = {f: snakemake_rule_of(f, sm) for f in files}
+    # Sidecars a rule writes next to a declared output (.prov.json, the Markdown copy of a
+    # CSV, a table's .json) belong to the rule that made the table.
+    for f, rule in rule_of.items():
+        if rule != "unknown":
+            continue
+        for suffix, owner in ((".prov.json", ""), (".md", ".csv"), (".json", ".parquet")):
+            if f.endswith(suffix):
+                cand = f[: -len(suffix)] + owner
+                if rule_of.get(cand, "unknown") != "unknown":
+                    rule_of[f] = rule_of[cand]
+                    break
     from hapsal.io.atomic import atomic_write
 
     table = pd.DataFrame(manifest_rows(files, rule_of))

@@ -62,7 +62,7 @@ def hhi_section(ref: dict, tables: Path) -> list[str]:
     fwd = cls[cls.index.str.startswith("forward_")]
     if len(fwd):
         best = fwd["accuracy_pct"].idxmax()
-        lines += ["", f"Our forward-selection optimum: {fwd.loc[best, 'n_features']} features, "
+        lines += ["", f"Our forward-selection optimum: {fwd.loc[best, 'n_features']} feature(s), "
                   f"{fwd.loc[best, 'accuracy_pct']:.2f}% (paper: 25 features, 91.25%)."]
 
     acc = cls["accuracy_pct"]
