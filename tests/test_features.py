@@ -304,6 +304,120 @@ def test_online_plane_features_matches_vectorised():
     assert got[plane_based_names().index("M_TE_F_xy")] == pytest.approx(3 / 7)
 
 
+def _literal_metrics(F_a, tau_a, F_b, tau_b, eps=1e-9) -> np.ndarray:
+    """The 40 metrics as (n, 40), written literally (masked divisions, np.where), the spec
+    the blocked kernel must reproduce bit for bit."""
+
+    def norm(v):
+        return np.sqrt((v * v).sum(axis=1))
+
+    def ratio(num, den):
+        out = np.zeros(len(num))
+        np.divide(num, den, out=out, where=den >= eps)
+        return np.clip(out, 0.0, 1.0)
+
+    def five(va, vb, na, nb):
+        S = va + vb
+        s2 = (S * S).sum(axis=1)
+        s = np.sqrt(s2)
+        ok = s >= eps
+        al, be = np.zeros_like(s), np.zeros_like(s)
+        np.divide((va * S).sum(axis=1), s2, out=al, where=ok)
+        np.divide((vb * S).sum(axis=1), s2, out=be, where=ok)
+        ne = np.where(ok, 1.0 / np.maximum(1.0, np.abs(al - be)), 0.0)
+        ms = np.where(ok, 2.0 * np.maximum(0.0, np.minimum(al, be)), 0.0)
+        return [ratio(np.abs(al) * s, na), ratio(np.abs(be) * s, nb), ratio(s, na + nb),
+                np.clip(ne, 0.0, 1.0), np.clip(ms, 0.0, 1.0)]
+
+    nFa, nFb, nta, ntb = (norm(v) for v in (F_a, F_b, tau_a, tau_b))
+    cols = five(F_a, F_b, nFa, nFb) + five(tau_a, tau_b, nta, ntb)
+    for idx in ([0, 1], [0, 2], [1, 2]):
+        cols += five(F_a[:, idx], F_b[:, idx], nFa, nFb)
+    for ax in range(3):
+        a, b = tau_a[:, ax], tau_b[:, ax]
+        s, A, B = np.abs(a + b), np.abs(a), np.abs(b)
+        cols += [ratio(A, nta), ratio(B, ntb), ratio(s, nta + ntb), ratio(s, A + B),
+                 ratio(s - np.abs(A - B), s)]
+    return np.column_stack(cols)
+
+
+def _edge_wrenches(seed: int) -> tuple[np.ndarray, ...]:
+    """Random wrenches plus rows at the zero rule's edges, in every block position."""
+    F_a, tau_a, F_b, tau_b = (a.copy() for a in _random_wrenches(61, seed))
+    rng = np.random.default_rng(seed)
+    F_b[10:14] = -F_a[10:14]  # pure cancellation
+    F_b[14:17, :2] = -F_a[14:17, :2]  # cancellation in the xy plane only
+    tau_b[17:20, 1] = -tau_a[17:20, 1]  # opposing torques about y
+    F_a[20:23] = rng.uniform(0.3, 1.7, (3, 3)) * 1e-9  # norms straddling eps
+    F_b[20:23] = -rng.uniform(0.3, 1.7, (3, 3)) * 1e-9
+    tau_a[23:26], tau_b[23:26] = 0.0, 0.0  # no torque at all
+    F_b[26:29] = F_a[26:29]  # identical forces: alpha = beta = 1/2
+    F_a[29:32, 2], F_b[29:32, :2] = 0.0, 0.0  # orthogonal partners
+    return F_a, tau_a, F_b, tau_b
+
+
+@pytest.mark.parametrize("block", [7, 16, 4096])
+def test_blocked_kernel_bit_identical_to_literal_formulas(monkeypatch, block):
+    # small blocks: many block boundaries and a short last block (61 = 8 * 7 + 5 ...)
+    import hapsal.features.metrics as metrics_mod
+
+    monkeypatch.setattr(metrics_mod, "_BLOCK", block)
+    args = _edge_wrenches(seed=8)
+    ref = _literal_metrics(*args)
+    got_s = space_based_metrics(*args)
+    got_p = plane_based_metrics(*args)
+    got = np.column_stack([got_s[k] for k in space_based_names()]
+                          + [got_p[k] for k in plane_based_names()])
+    np.testing.assert_array_equal(got, ref)
+    data = {f"{q}_{k}_{c}": v[:, i] for k, F, tau in (("E", args[0], args[1]),
+                                                      ("S", args[2], args[3]))
+            for q, v in (("F", F), ("tau", tau)) for i, c in enumerate("xyz")}
+    table = metrics_from_torque_table(pd.DataFrame(data))
+    np.testing.assert_array_equal(table.to_numpy(), ref)
+    # another eps: the zero rule moves with it
+    big = tuple(1e3 * a for a in args)
+    got_s = space_based_metrics(*big, eps=1e-3)
+    np.testing.assert_array_equal(
+        np.column_stack([got_s[k] for k in space_based_names()]),
+        _literal_metrics(*big, eps=1e-3)[:, :10],
+    )
+
+
+def test_non_finite_sample_in_a_later_block_is_named(monkeypatch):
+    import hapsal.features.metrics as metrics_mod
+
+    monkeypatch.setattr(metrics_mod, "_BLOCK", 8)
+    F_a, tau_a, F_b, tau_b = (a.copy() for a in _random_wrenches(30, seed=9))
+    tau_b[21, 2] = np.inf
+    with pytest.raises(ValueError, match="tau_b: non-finite value at sample 21"):
+        space_based_metrics(F_a, tau_a, F_b, tau_b)
+    F_a[25, 0] = np.nan
+    with pytest.raises(ValueError, match="F_a: non-finite value at sample 25"):
+        plane_based_metrics(F_a, tau_a, F_b, tau_b)
+    data = {f"{q}_{k}_{c}": v[:, i] for k, F, tau in (("E", F_a, tau_a), ("S", F_b, tau_b))
+            for q, v in (("F", F), ("tau", tau)) for i, c in enumerate("xyz")}
+    with pytest.raises(ValueError, match="torque table: F_a: non-finite value at sample 25"):
+        metrics_from_torque_table(pd.DataFrame(data))
+
+
+def test_table_with_strided_and_integer_columns_leaves_input_unchanged():
+    df, args = _torque_table(40)
+    ref = metrics_from_torque_table(df)
+    # one 2-D C-ordered block: every column is a strided view; an integer column too
+    strided = pd.DataFrame(df.to_numpy(), index=df.index, columns=df.columns)
+    before = strided.copy()
+    np.testing.assert_array_equal(metrics_from_torque_table(strided).to_numpy(),
+                                  ref.to_numpy())
+    pd.testing.assert_frame_equal(strided, before)
+    ints = df.copy()
+    ints["F_E_x"] = np.arange(40)
+    F_a = args[0].copy()
+    F_a[:, 0] = np.arange(40)
+    exp = space_based_metrics(F_a, args[1], args[2], args[3])
+    np.testing.assert_array_equal(metrics_from_torque_table(ints)["M_TE_F"].to_numpy(),
+                                  exp["M_TE_F"])
+
+
 # ---------------------------------------------------------------- feature sets
 
 

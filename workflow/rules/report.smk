@@ -5,9 +5,20 @@
 rule paper_comparison:
     input:
         reference=config["paper_reference"],
-        hhi=["results/tables/classification_hhi.csv"] if stage_on("chapter2") else [],
+        hhi=(
+            [
+                "results/tables/classification_hhi.csv",
+                "results/hhi/dataset.parquet.prov.json",
+            ]
+            if stage_on("chapter2")
+            else []
+        ),
         hri=(
-            ["results/hri/compare/ci.csv", "results/tables/tukey_hri.csv"]
+            [
+                "results/hri/compare/ci.csv",
+                "results/tables/tukey_hri.csv",
+                "results/tables/rm_anova_hri.csv",
+            ]
             if chapter3_targets()
             else []
         ),

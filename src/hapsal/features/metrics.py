@@ -58,7 +58,14 @@ vanishes takes the value 0*, justified case by case:
   ``M_S = 0`` for every nonzero net, so 0 is the continuous limit of cancellation).
 
 Ratios that are <= 1 by the triangle/Cauchy-Schwarz inequality are clipped to [0, 1] to
-remove round-off excursions of order 1e-16. Every metric lies in [0, 1].
+remove round-off excursions of order 1e-16 (the plane-based torque ratios cannot exceed 1
+even in floating point and need no clip). Every metric lies in [0, 1].
+
+Implementation: one blocked kernel (:func:`_wrench_kernel`) computes every shared quantity
+once per block of samples, with in-place ufuncs on preallocated rows and the component
+columns handled as 1-D arrays; each value follows the floating-point operations of the
+literal formulas above in the same order, so the results are bit-identical to them
+(tested against a literal implementation).
 
 Non-finite inputs raise ``ValueError`` (a NaN sample cannot yield a finite metric).
 
@@ -67,7 +74,9 @@ Column order of the 40 metrics: see :mod:`hapsal.features.sets`.
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pandas as pd
@@ -90,8 +99,12 @@ _TORQUE_AXIS_INDEX = tuple(_AXIS_INDEX[a] for a in TORQUE_AXES)
 _PLANE_INDEX = tuple(_PLANE_COMPONENTS[p] for p in PLANES)
 
 
-def _as_vectors(name: str, x: np.ndarray) -> np.ndarray:
-    """Validate one (n, 3) (or (3,)) array of object-frame vectors; return float (n, 3)."""
+def _as_vectors(name: str, x: np.ndarray, check_finite: bool = True) -> np.ndarray:
+    """Validate one (n, 3) (or (3,)) array of object-frame vectors; return float (n, 3).
+
+    ``check_finite=False`` skips the finiteness scan: the metric kernel detects non-finite
+    samples from the norms it computes anyway and only then runs the full check.
+    """
     arr = np.asarray(x, dtype=float)
     if arr.ndim == 1:
         arr = arr[None, :]
@@ -100,7 +113,7 @@ def _as_vectors(name: str, x: np.ndarray) -> np.ndarray:
             f"{name}: expected shape (n, 3) (x, y, z in the object frame), got "
             f"{np.shape(x)}; pass one row per sample."
         )
-    if not np.all(np.isfinite(arr)):
+    if check_finite and not np.all(np.isfinite(arr)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[0])
         raise ValueError(
             f"{name}: non-finite value at sample {bad}; remove or interpolate NaN/inf "
@@ -109,12 +122,13 @@ def _as_vectors(name: str, x: np.ndarray) -> np.ndarray:
     return arr
 
 
-def _check_inputs(F_a, tau_a, F_b, tau_b) -> tuple[np.ndarray, ...]:
-    arrs = (
-        _as_vectors("F_a", F_a),
-        _as_vectors("tau_a", tau_a),
-        _as_vectors("F_b", F_b),
-        _as_vectors("tau_b", tau_b),
+_INPUT_NAMES = ("F_a", "tau_a", "F_b", "tau_b")
+
+
+def _check_inputs(F_a, tau_a, F_b, tau_b, check_finite: bool = True) -> tuple[np.ndarray, ...]:
+    arrs = tuple(
+        _as_vectors(name, x, check_finite)
+        for name, x in zip(_INPUT_NAMES, (F_a, tau_a, F_b, tau_b), strict=True)
     )
     n = {a.shape[0] for a in arrs}
     if len(n) != 1:
@@ -125,57 +139,209 @@ def _check_inputs(F_a, tau_a, F_b, tau_b) -> tuple[np.ndarray, ...]:
     return arrs
 
 
-def _norm(v: np.ndarray) -> np.ndarray:
-    return np.sqrt((v * v).sum(axis=1))
+# ------------------------------------------------------------------ vectorised kernel
+#: Target samples per block of :func:`_wrench_kernel` (blocks are balanced to about this
+#: size). Each block makes ~250 ufunc passes over ~30 work rows of this length; long blocks
+#: keep numpy's per-call overhead (~0.5 us) small, while the rows (~4 MB) stay in cache
+#: (on the benchmark machine 4096..16384 measured alike, 16384 slightly fastest).
+_BLOCK = 16384
+
+# Work rows of the kernel (indices into one (n_rows, block) buffer).
+(_NFA, _NFB, _NFS, _NTA, _NTB, _NTS,  # partner norms |F_k|, |tau_k| and their sums
+ _S0, _S1, _S2, _PA0, _PA1, _PA2, _PB0, _PB1, _PB2,  # v_SUM, v_a*v_SUM, v_b*v_SUM
+ _A, _B, _C, _D, _E, _G,  # |v_SUM|^2, v_a.v_SUM, v_b.v_SUM of two decompositions
+ _SN, _T2,  # |v_SUM|, scratch
+ _ONE, _ZERO) = range(25)
+_N_ROWS = 25
 
 
-def _ratio(num: np.ndarray, den: np.ndarray, eps: float) -> np.ndarray:
-    """``num / den`` clipped to [0, 1]; 0 where ``den < eps`` (the module's zero rule)."""
-    out = np.zeros(np.shape(num), dtype=float)
-    np.divide(num, den, out=out, where=den >= eps)
-    return np.clip(out, 0.0, 1.0)
+def _safe_den(den: np.ndarray, bad: np.ndarray, eps: float) -> None:
+    """In place: ``den`` where ``den >= eps``, else +inf (the module's zero rule).
 
-
-def _decompose(
-    v_a: np.ndarray, v_b: np.ndarray, eps: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Project two (n, d) vectors on their sum (eqs. 2.2-2.3).
-
-    Returns ``|v_a*|, |v_b*|, |v_SUM|, M_NE, M_S`` with the closed forms of the module
-    doc; where ``|v_SUM| < eps`` the effective vectors and M_NE, M_S are 0.
+    ``num / inf = 0`` for every finite ``num``, so one plain division then gives the ratio
+    or 0, without a masked division or a ``np.where`` per ratio.
     """
-    v_sum = v_a + v_b
-    s2 = (v_sum * v_sum).sum(axis=1)
-    s = np.sqrt(s2)
-    ok = s >= eps
-    alpha = np.zeros_like(s)
-    beta = np.zeros_like(s)
-    # beta from F_b directly (not 1 - alpha) keeps the metrics exactly partner-symmetric.
-    np.divide((v_a * v_sum).sum(axis=1), s2, out=alpha, where=ok)
-    np.divide((v_b * v_sum).sum(axis=1), s2, out=beta, where=ok)
-    eff_a = np.abs(alpha) * s
-    eff_b = np.abs(beta) * s
-    m_ne = np.where(ok, 1.0 / np.maximum(1.0, np.abs(alpha - beta)), 0.0)
-    m_s = np.where(ok, 2.0 * np.maximum(0.0, np.minimum(alpha, beta)), 0.0)
-    return eff_a, eff_b, s, np.clip(m_ne, 0.0, 1.0), np.clip(m_s, 0.0, 1.0)
+    np.less(den, eps, out=bad)
+    np.copyto(den, np.inf, where=bad)
 
 
-def _vector_metrics(
-    v_a: np.ndarray, v_b: np.ndarray, n_a: np.ndarray, n_b: np.ndarray, eps: float
-) -> list[np.ndarray]:
-    """Five metrics (M_Ea, M_Eb, M_TE, M_NE, M_S) of a vector decomposition.
+def _decompose_into(
+    rows: np.ndarray, s2: np.ndarray, dot_a: np.ndarray, dot_b: np.ndarray,
+    n_a: np.ndarray, n_b: np.ndarray, n_ab: np.ndarray, w: list[np.ndarray],
+    bad: np.ndarray, eps: float,
+) -> None:
+    """Five metrics (M_Ea, M_Eb, M_TE, M_NE, M_S) of one decomposition, into ``rows``.
 
-    ``v_a, v_b`` are the decomposed vectors (3-D, or in-plane 2-D); ``n_a, n_b`` the
-    partners' 3-D norms used by the individual and team efficiencies.
+    Eqs. 2.2-2.8 with the closed forms of the module doc: ``alpha = dot_a / |v_SUM|^2``,
+    ``beta = dot_b / |v_SUM|^2``, ``|v_k*| = |alpha| |v_SUM|``. ``n_a, n_b, n_ab`` are the
+    partners' 3-D norms and their sum, already made safe by :func:`_safe_den`. ``s2``,
+    ``dot_a`` and ``dot_b`` are overwritten (by +inf where |v_SUM| < eps, alpha, beta).
+    Where ``|v_SUM| < eps``: alpha = beta = 0, hence M_Ek = M_S = 0, and M_NE = 0 through
+    an infinite denominator.
     """
-    eff_a, eff_b, s, m_ne, m_s = _decompose(v_a, v_b, eps)
-    return [
-        _ratio(eff_a, n_a, eps),
-        _ratio(eff_b, n_b, eps),
-        _ratio(s, n_a + n_b, eps),
-        m_ne,
-        m_s,
-    ]
+    s, one, zero = w[_SN], w[_ONE], w[_ZERO]
+    np.sqrt(s2, out=s)
+    np.less(s, eps, out=bad)  # no task direction: projection on the zero vector
+    np.copyto(s2, np.inf, where=bad)
+    # beta from v_b directly (not 1 - alpha) keeps the metrics exactly partner-symmetric.
+    # (in place: an in-place pass moves less memory than one into a third array)
+    alpha = np.divide(dot_a, s2, out=dot_a)
+    beta = np.divide(dot_b, s2, out=dot_b)
+    # ratios of non-negative numbers: only the upper bound 1 can be exceeded (round-off)
+    for r, coef, n_k in ((rows[0], alpha, n_a), (rows[1], beta, n_b)):
+        np.abs(coef, out=r)
+        np.multiply(r, s, out=r)  # |v_k*| = |alpha_k| |v_SUM|
+        np.divide(r, n_k, out=r)
+        np.minimum(r, one, out=r)
+    np.divide(s, n_ab, out=rows[2])
+    np.minimum(rows[2], one, out=rows[2])
+    r = rows[3]  # M_NE = 1 / max(1, |alpha - beta|), 0 where |v_SUM| < eps
+    np.subtract(alpha, beta, out=r)
+    np.abs(r, out=r)
+    np.maximum(r, one, out=r)
+    np.copyto(r, np.inf, where=bad)
+    np.divide(one, r, out=r)
+    r = rows[4]  # M_S = 2 max(0, min(alpha, beta)), clipped to 1 (x + x = 2x exactly)
+    np.minimum(alpha, beta, out=r)
+    np.add(r, r, out=r)
+    np.maximum(r, zero, out=r)
+    np.minimum(r, one, out=r)
+
+
+def _wrench_kernel(
+    cols: tuple[np.ndarray, ...], out_space: np.ndarray | None, out_plane: np.ndarray | None,
+    eps: float, check: Callable[[], None],
+) -> None:
+    """All metrics of the module doc, block by block, into preallocated output rows.
+
+    ``cols``: 12 float 1-D arrays ``F_a x,y,z, tau_a x,y,z, F_b x,y,z, tau_b x,y,z``.
+    ``out_space`` (10, n) and ``out_plane`` (30, n) receive the space- and plane-based
+    metrics in the order of :mod:`hapsal.features.sets` (either may be None: not computed).
+    Every shared quantity (sums, products, squared norms, dot products) is computed once
+    per block and reused by the 3-D and the three in-plane decompositions; the operation
+    order of each value is that of the literal formulas, so results are bit-identical to
+    them. ``check`` is called when a block holds a non-finite norm: it must raise the
+    ValueError naming the field and sample (or return if the inputs are finite).
+    """
+    n = cols[0].shape[0]
+    n_blocks = max(1, -(-n // _BLOCK))
+    block = max(1, -(-n // n_blocks))  # balanced: no short tail block paying full overhead
+    buf = np.empty((_N_ROWS, block))
+    buf[_ONE] = 1.0
+    buf[_ZERO] = 0.0
+    bad_full = np.empty((_NTS + 1, block), dtype=bool)
+    checked = False
+    m = -1
+    for i0 in range(0, n, block):
+        i1 = min(i0 + block, n)
+        if i1 - i0 != m:  # views of the work rows, rebuilt only for a shorter last block
+            m = i1 - i0
+            w = [row[:m] for row in buf]
+            bad = bad_full[0, :m]
+            norms, bad_norms = buf[_NFA:_NTS + 1, :m], bad_full[:, :m]
+        c = [col[i0:i1] for col in cols]
+        fa, ta, fb, tb = c[0:3], c[3:6], c[6:9], c[9:12]
+        t2 = w[_T2]
+        # partner norms first: a NaN/inf input shows up in them before any other arithmetic
+        for v, dst in ((fa, _NFA), (fb, _NFB), (ta, _NTA), (tb, _NTB)):
+            nrm = w[dst]  # sqrt((x^2 + y^2) + z^2), the order of a row sum
+            np.multiply(v[0], v[0], out=nrm)
+            np.multiply(v[1], v[1], out=t2)
+            np.add(nrm, t2, out=nrm)
+            np.multiply(v[2], v[2], out=t2)
+            np.add(nrm, t2, out=nrm)
+            np.sqrt(nrm, out=nrm)
+        np.add(w[_NFA], w[_NFB], out=w[_NFS])
+        np.add(w[_NTA], w[_NTB], out=w[_NTS])
+        if not checked and not (
+            math.isfinite(np.add.reduce(w[_NFS])) and math.isfinite(np.add.reduce(w[_NTS]))
+        ):
+            check()  # raises on a non-finite input; returns on mere overflow of the norms
+            checked = True
+        _safe_den(norms, bad_norms, eps)  # the six norm rows are adjacent: one call
+        nfa, nfb, nfs, nta, ntb, nts = (w[k] for k in (_NFA, _NFB, _NFS, _NTA, _NTB, _NTS))
+        S = w[_S0:_S0 + 3]
+        PA = w[_PA0:_PA0 + 3]
+        PB = w[_PB0:_PB0 + 3]
+        A, B, C, D, E, G = (w[k] for k in (_A, _B, _C, _D, _E, _G))
+
+        # ---- forces: F_SUM, products F_k * F_SUM, squares F_SUM^2 (in place of F_SUM)
+        for j in range(3):
+            np.add(fa[j], fb[j], out=S[j])
+            np.multiply(fa[j], S[j], out=PA[j])
+            np.multiply(fb[j], S[j], out=PB[j])
+            np.multiply(S[j], S[j], out=S[j])
+        # xy sums first; the 3-D sums extend them as ((x + y) + z), the order of a row sum
+        np.add(S[0], S[1], out=A)
+        np.add(PA[0], PA[1], out=B)
+        np.add(PB[0], PB[1], out=C)
+        if out_space is not None:
+            np.add(A, S[2], out=D)
+            np.add(B, PA[2], out=E)
+            np.add(C, PB[2], out=G)
+            _decompose_into(out_space[0:5, i0:i1], D, E, G, nfa, nfb, nfs, w, bad, eps)
+        if out_plane is not None:
+            # in-plane decompositions (Section 2.4.1), efficiencies over the 3-D norms
+            _decompose_into(out_plane[0:5, i0:i1], A, B, C, nfa, nfb, nfs, w, bad, eps)
+            for p, i in ((1, 0), (2, 1)):  # xz, yz: x or y component + z, in place
+                for v in (S, PA, PB):
+                    np.add(v[i], v[2], out=v[i])
+                rows = out_plane[5 * p:5 * p + 5, i0:i1]
+                _decompose_into(rows, S[i], PA[i], PB[i], nfa, nfb, nfs, w, bad, eps)
+
+        # ---- torques: tau_SUM (kept for the plane-based torques), products, squares
+        Q = (D, E, G)
+        for j in range(3):
+            np.add(ta[j], tb[j], out=S[j])
+            if out_space is not None:
+                np.multiply(ta[j], S[j], out=PA[j])
+                np.multiply(tb[j], S[j], out=PB[j])
+                np.multiply(S[j], S[j], out=Q[j])
+        if out_space is not None:
+            for v in (Q, PA, PB):  # ((x + y) + z), in place
+                np.add(v[0], v[1], out=v[0])
+                np.add(v[0], v[2], out=v[0])
+            _decompose_into(out_space[5:10, i0:i1], Q[0], PA[0], PB[0], nta, ntb, nts, w, bad,
+                            eps)
+        if out_plane is not None:
+            # tau_k_A = tau_k[axis]; effective torque tau_k_A itself (module doc)
+            abs_a, abs_b, den = A, B, C
+            for p, ax in enumerate(_TORQUE_AXIS_INDEX):
+                rows = out_plane[15 + 5 * p:20 + 5 * p, i0:i1]
+                np.abs(ta[ax], out=abs_a)
+                np.abs(tb[ax], out=abs_b)
+                s_ax = np.abs(S[ax], out=S[ax])  # tau_SUM is not needed any more
+                np.divide(abs_a, nta, out=rows[0])
+                np.divide(abs_b, ntb, out=rows[1])
+                np.divide(s_ax, nts, out=rows[2])
+                np.add(abs_a, abs_b, out=den)
+                _safe_den(den, bad, eps)
+                np.divide(s_ax, den, out=rows[3])
+                # 1 - ||a| - |b|| / |s|, written as a ratio so the zero rule applies uniformly
+                r = rows[4]
+                np.subtract(abs_a, abs_b, out=r)
+                np.abs(r, out=r)
+                np.subtract(s_ax, r, out=r)
+                _safe_den(s_ax, bad, eps)
+                np.divide(r, s_ax, out=r)
+                # No clipping needed: with round-to-nearest each of these five ratios is
+                # <= 1 exactly (|tau_k[axis]| <= |tau_k| as sqrt(fl(x*x)) = |x|; fl(|a + b|)
+                # <= fl(|a| + |b|) <= fl(|tau_a| + |tau_b|) by monotone rounding; and
+                # fl(s - t) <= s for t >= 0), and >= 0 (||a| - |b|| <= |a + b| exactly).
+
+
+def _compute(
+    arrs: tuple[np.ndarray, ...], space: bool, plane: bool, eps: float
+) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Run the kernel on four validated (n, 3) arrays; return (10, n) and (30, n) arrays."""
+    n = arrs[0].shape[0]
+    # one copy to (3, n) per array: contiguous component rows for the kernel
+    cols = tuple(row for a in arrs for row in np.ascontiguousarray(a.T))
+    out = np.empty(((10 if space else 0) + (30 if plane else 0), n))
+    out_space = out[:10] if space else None
+    out_plane = out[10:] if space and plane else (out if plane else None)
+    _wrench_kernel(cols, out_space, out_plane, eps, lambda: _check_inputs(*arrs))
+    return out_space, out_plane
 
 
 def space_based_metrics(
@@ -191,11 +357,11 @@ def space_based_metrics(
     Forces are decomposed on ``F_SUM = F_a + F_b`` and torques on ``tau_SUM``
     (eqs. 2.2-2.8). Zero denominators give 0 (module doc). Returns
     ``{name: (n,) array}`` in the order of :func:`hapsal.features.sets.space_based_names`,
-    e.g. ``M_EE_F, M_ES_F, M_TE_F, M_NE_F, M_S_F, M_EE_tau, ...``.
+    e.g. ``M_EE_F, M_ES_F, M_TE_F, M_NE_F, M_S_F, M_EE_tau, ...`` (the arrays are rows of
+    one (10, n) array).
     """
-    F_a, tau_a, F_b, tau_b = _check_inputs(F_a, tau_a, F_b, tau_b)
-    values = _vector_metrics(F_a, F_b, _norm(F_a), _norm(F_b), eps)
-    values += _vector_metrics(tau_a, tau_b, _norm(tau_a), _norm(tau_b), eps)
+    arrs = _check_inputs(F_a, tau_a, F_b, tau_b, check_finite=False)
+    values, _ = _compute(arrs, space=True, plane=False, eps=eps)
     return dict(zip(space_based_names(partners), values, strict=True))
 
 
@@ -217,28 +383,10 @@ def plane_based_metrics(
     ``M_NE^tau = |tau_SUM_A| / (|tau_a_A| + |tau_b_A|)``,
     ``M_S^tau = 1 - ||tau_a_A| - |tau_b_A|| / |tau_SUM_A|``. Zero denominators give 0.
     Returns ``{name: (n,) array}`` in the order of
-    :func:`hapsal.features.sets.plane_based_names`.
+    :func:`hapsal.features.sets.plane_based_names` (rows of one (30, n) array).
     """
-    F_a, tau_a, F_b, tau_b = _check_inputs(F_a, tau_a, F_b, tau_b)
-    nF_a, nF_b = _norm(F_a), _norm(F_b)
-    nt_a, nt_b = _norm(tau_a), _norm(tau_b)
-    values: list[np.ndarray] = []
-    for comps in _PLANE_INDEX:
-        idx = list(comps)
-        values += _vector_metrics(F_a[:, idx], F_b[:, idx], nF_a, nF_b, eps)
-    for ax in _TORQUE_AXIS_INDEX:
-        a = tau_a[:, ax]
-        b = tau_b[:, ax]
-        s = np.abs(a + b)
-        abs_a, abs_b = np.abs(a), np.abs(b)
-        values += [
-            _ratio(abs_a, nt_a, eps),
-            _ratio(abs_b, nt_b, eps),
-            _ratio(s, nt_a + nt_b, eps),
-            _ratio(s, abs_a + abs_b, eps),
-            # 1 - ||a| - |b|| / |s|, written as a ratio so the zero rule applies uniformly.
-            _ratio(s - np.abs(abs_a - abs_b), s, eps),
-        ]
+    arrs = _check_inputs(F_a, tau_a, F_b, tau_b, check_finite=False)
+    _, values = _compute(arrs, space=False, plane=True, eps=eps)
     return dict(zip(plane_based_names(partners), values, strict=True))
 
 
@@ -275,23 +423,32 @@ def metrics_from_torque_table(
     (force, torque), 15 plane-based force (xy, xz, yz), 15 plane-based torque (x, y, z).
     """
     a, b = check_partners(partners)
-    cols = {
-        f"{q}_{k}": [f"{q}_{k}_{c}" for c in "xyz"] for k in (a, b) for q in ("F", "tau")
-    }
-    missing = [c for group in cols.values() for c in group if c not in df.columns]
+    groups = [[f"{q}_{k}_{c}" for c in "xyz"] for k in (a, b) for q in ("F", "tau")]
+    missing = [c for group in groups for c in group if c not in df.columns]
     if missing:
         raise ValueError(
             f"torque table: missing columns {missing}; expected F_K_x/y/z and tau_K_x/y/z "
             f"for partners {a!r}, {b!r} (docs/data_formats.md, Torque table)."
         )
-    arrs = {key: df[group].to_numpy(dtype=float) for key, group in cols.items()}
-    args = (arrs[f"F_{a}"], arrs[f"tau_{a}"], arrs[f"F_{b}"], arrs[f"tau_{b}"])
+    # each column on its own (a view of the table's storage when it is float64 already)
+    cols = tuple(df[c].to_numpy(dtype=float) for group in groups for c in group)
+
+    def check() -> None:  # only on a non-finite block: the full check names field and sample
+        _check_inputs(*(np.column_stack(cols[i:i + 3]) for i in range(0, 12, 3)))
+
+    # one (40, n) result; its transpose is the DataFrame's single block (no copy)
+    out = np.empty((40, len(df)))
     try:
-        out = space_based_metrics(*args, partners=(a, b), eps=eps)
-        out.update(plane_based_metrics(*args, partners=(a, b), eps=eps))
+        _wrench_kernel(cols, out[:10], out[10:], eps, check)
     except ValueError as err:
         raise ValueError(f"torque table: {err}") from err
-    return pd.DataFrame(out, index=df.index, columns=all_feature_names((a, b)))
+    return pd.DataFrame(out.T, index=df.index, columns=_feature_index(a, b), copy=False)
+
+
+@functools.lru_cache(maxsize=8)
+def _feature_index(a: str, b: str) -> pd.Index:
+    """The 40 column names as an Index, built once per partner pair (an Index is immutable)."""
+    return pd.Index(all_feature_names((a, b)))
 
 
 def _ratio1(num: float, den: float, eps: float) -> float:

@@ -199,7 +199,36 @@ def hri_section(ref: dict, results: Path) -> list[str]:
         n_hold += bool(ok)
         stmt = f"{a} vs {b}: " + {"<": "lower", ">": "higher", "ns": "not significant"}[rel]
         lines.append(f"| {metric} | {sc} | {stmt} | {ev} | {_verdict(ok)} |")
-    lines += ["", f"{n_hold} of {len(HRI_STATEMENTS)} statements hold in our twin."]
+    lines += ["", f"{n_hold} of {len(HRI_STATEMENTS)} statements hold in our twin.",
+              "", "Task metrics as in 3.2.2.1.1: t_i = first sample whose object speed exceeds "
+              "2% of the trial's maximum; t_f = last such sample (the object stays below the "
+              "threshold afterwards, so the 2-s parking wait is excluded); TCT = t_f − t_i."]
+    lines += analysis_choice(tables)
+    return lines
+
+
+def analysis_choice(tables: Path) -> list[str]:
+    """Which ANOVA fits the design, and whether the two analyses disagree (beyond paper)."""
+    one = pd.read_csv(tables / "anova_hri.csv")
+    rm_path = tables / "rm_anova_hri.csv"
+    rm = pd.read_csv(rm_path) if rm_path.exists() else pd.DataFrame()
+    lines = ["", "### One-way vs repeated-measures ANOVA", ""]
+    if "p_GG_corr" not in rm.columns:
+        return lines + ["Repeated-measures ANOVA not available for this subject set "
+                        "(see results/tables/rm_anova_hri.csv)."]
+    m = one.merge(rm, on=["scenario", "metric"], suffixes=("_one", "_rm"))
+    sig_one = m["p_unc_one"] < ALPHA
+    sig_rm = m["p_GG_corr"] < ALPHA
+    differ = m.loc[sig_one != sig_rm, ["scenario", "metric"]]
+    lines.append(
+        "Every subject performed every condition, so the design is within-subject and the "
+        "repeated-measures ANOVA (Greenhouse–Geisser corrected) is the analysis that fits; "
+        "the paper's one-way ANOVA treats the conditions as independent groups and ignores "
+        f"the between-subject variance. Significance at p < {ALPHA} agrees in "
+        f"{len(m) - len(differ)} of {len(m)} scenario × metric cells"
+        + ("." if differ.empty else "; it differs in: "
+           + ", ".join(f"{r.scenario}/{r.metric}" for r in differ.itertuples()) + ".")
+    )
     return lines
 
 
@@ -215,6 +244,15 @@ def paper_comparison(reference: str | Path, results: str | Path) -> str:
         "",
     ]
     if (results / "tables" / "classification_hhi.csv").exists():
+        prov = results / "hhi" / "dataset.parquet.prov.json"
+        if prov.exists():
+            import json
+
+            rate = json.loads(prov.read_text())["config"].get("rate_hz")
+            lines += [f"Chapter 2 classifiers train and test on features decimated to "
+                      f"{rate:g} Hz" if rate else "Chapter 2 classifiers use the full 1 kHz "
+                      "stream", "(`classification.hhi.rate_hz`; features are computed at the "
+                      "recording rate).", ""]
         lines += hhi_section(ref["hhi"], results / "tables")
     if (results / "hri" / "compare" / "ci.csv").exists():
         lines += hri_section(ref["hri"], results)
