@@ -52,6 +52,7 @@ from hapsal.features.metrics import (  # noqa: E402
     space_based_metrics,
 )
 from hapsal.features.sets import feature_set  # noqa: E402
+from hapsal.torque.summation import torque_table  # noqa: E402
 
 #: throughput target of section 1: metrics samples/s >= this share of the baseline's
 FEATURE_RATIO_TARGET = 0.30
@@ -124,27 +125,24 @@ def synthetic_torque_table(
         out[col] = np.cumsum(rng.normal(0.0, 1e-4, n))
     w = min(200, n)
     kernel = np.ones(w) / w  # 0.2 s moving average: human-like force bandwidth
-    F_sum = np.zeros((n, 3))
-    tau_sum = np.zeros((n, 3))
+    raw: dict[str, np.ndarray] = {"time": t}
+    sensors = {}
     for i, K in enumerate(partners):
-        r = np.array([0.0, 0.0, 0.17 if i == 0 else -0.17])
         F = np.stack(
             [np.convolve(np.cumsum(rng.normal(0, 1.0, n)), kernel, "same") for _ in AXES], 1
         )
         F = 20.0 * F / max(np.abs(F).max(), 1e-12)
         tau_m = 0.05 * F[:, ::-1] + rng.normal(0.0, 0.01, (n, 3))
-        tau_c = np.cross(r, F)
-        tau = tau_c + tau_m
-        for name, arr in (("F", F), ("tau_c", tau_c), ("tau_m", tau_m), ("tau", tau)):
-            for j, ax in enumerate(AXES):
-                out[f"{name}_{K}_{ax}"] = arr[:, j]
-        F_sum += F
-        tau_sum += tau
-    for j, ax in enumerate(AXES):
-        out[f"F_SUM_{ax}"] = F_sum[:, j]
-    for j, ax in enumerate(AXES):
-        out[f"tau_SUM_{ax}"] = tau_sum[:, j]
-    return pd.DataFrame(out)
+        for j, ax in enumerate(("x", "y", "z")):
+            raw[f"{K}_F{ax}"] = F[:, j]
+            raw[f"{K}_T{ax}"] = tau_m[:, j]
+        sensors[K] = {"position_m": [0.0, 0.0, 0.17 if i == 0 else -0.17],
+                      "rotation_sensor_to_object": np.eye(3).tolist()}
+    # The pipeline's own eq. 2.1 stage builds the table (sensor frames = object frame here).
+    table = torque_table(pd.DataFrame(raw), sensors, partners)
+    for col in ("pos_x", "pos_y", "pos_z", "rot_x", "rot_y", "rot_z"):
+        table[col] = out[col]
+    return table
 
 
 def load_torque_table(

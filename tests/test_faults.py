@@ -14,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -25,6 +24,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from workflow_copy import copy_repo
 
 from hapsal.config import load_workflow_config
 from hapsal.io.schema import CANONICAL_UNITS, required_columns
@@ -227,15 +227,7 @@ def test_unknown_scenario_names_scenario_and_fix(tmp_path: Path) -> None:
 
 # ------------------------------------------------------------------ workflow copies
 def _copy_repo(dst: Path) -> Path:
-    dst.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "workflow", "config", "docs"):
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, dst / name)
-        else:
-            shutil.copy2(src, dst / name)
-    (dst / "raw").mkdir()
-    return dst
+    return copy_repo(dst)
 
 
 def _snakemake(cwd: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from workflow_copy import copy_repo
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -25,14 +26,7 @@ pytestmark = pytest.mark.slow
 
 
 def _copy_repo(dst: Path) -> Path:
-    for name in ("Snakefile", "workflow", "config", "docs"):
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, dst / name)
-        else:
-            shutil.copy2(src, dst / name)
-    (dst / "raw").mkdir()
-    return dst
+    return copy_repo(dst)
 
 
 def _snakemake(cwd: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:

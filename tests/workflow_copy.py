@@ -1,0 +1,21 @@
+"""Scratch copies of the workflow for end-to-end and fault tests."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def copy_repo(dst: Path) -> Path:
+    """Copy the Snakefile, workflow, config and docs into ``dst`` (with an empty raw/)."""
+    dst.mkdir(parents=True, exist_ok=True)
+    for name in ("Snakefile", "workflow", "config", "docs"):
+        src = ROOT / name
+        if src.is_dir():
+            shutil.copytree(src, dst / name)
+        else:
+            shutil.copy2(src, dst / name)
+    (dst / "raw").mkdir()
+    return dst
