@@ -240,7 +240,10 @@ def cmd_features(args: argparse.Namespace) -> None:
             block.insert(3, "condition", meta["condition"])
         frames.append(block)
     out = pd.concat(frames, ignore_index=True)
-    assert np.isfinite(out.select_dtypes("number").to_numpy()).all()
+    # The metrics define every zero-denominator case; a non-finite value is a bug upstream.
+    if not np.isfinite(out.select_dtypes("number").to_numpy()).all():
+        raise ValueError(f"{args.out}: non-finite feature values. Fix: report this as a bug "
+                         "(hapsal.features.metrics must never emit NaN/inf).")
     write_parquet(out, args.out)
     write_provenance(args.out, list(args.torque) + list(args.segments), cfg, "features")
 

@@ -54,7 +54,7 @@ def forward_table(table: pd.DataFrame, ranking: pd.DataFrame) -> pd.DataFrame:
     fwd = fwd.sort_values("n_features").reset_index(drop=True)
     ranked = list(ranking.sort_values("rank")["feature"])
     fwd.insert(1, "feature_added", [ranked[n - 1] for n in fwd["n_features"]])
-    out = fwd.rename(columns={"accuracy_pct": "accuracy_pct"})
+    out = fwd
     out["accuracy"] = out["accuracy_pct"] / 100.0
     for src, dst in (("ci_accuracy_low", "acc_lo"), ("ci_accuracy_high", "acc_hi")):
         if src in out:
