@@ -347,6 +347,12 @@ def cmd_compare(args: argparse.Namespace) -> None:
         preds[name] = df
         ci = bootstrap_ci(df, cfg["bootstrap"]["n_boot"], cfg["bootstrap"]["seed"])
         rows.append({"run": name, **ci})
+    # Leave-one-subject-out: one CI for the pooled held-out predictions of all folds.
+    folds = [n for n in preds if n.startswith("L1O_")]
+    if folds:
+        pooled = pd.concat([preds[n] for n in folds], ignore_index=True)
+        ci = bootstrap_ci(pooled, cfg["bootstrap"]["n_boot"], cfg["bootstrap"]["seed"])
+        rows.append({"run": "L1O_pooled", **ci})
     write_csv(pd.DataFrame(rows), Path(args.out_dir) / "ci.csv")
     pairs = []
     for a, b in [p.split(":") for p in args.pairs]:

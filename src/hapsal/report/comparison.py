@@ -49,6 +49,16 @@ def hhi_section(ref: dict, tables: Path) -> list[str]:
         f"{lm['accuracy_pct']:.2f} ± {lm['accuracy_pct_sd']:.2f} | — | "
         f"{ref['loso_WPB']['ber']:.3f} | {lm['ber']:.3f} ± {lm['ber_sd']:.3f} | — |"
     )
+    ci_path = tables.parent / "hhi" / "compare" / "ci.csv"
+    if ci_path.exists():
+        ci = pd.read_csv(ci_path).set_index("run")
+        if "L1O_pooled" in ci.index:
+            r = ci.loc["L1O_pooled"].add_prefix("ci_")
+            lines.append(
+                f"| WPB L1O (pooled held-out predictions) | — | {100 * r['ci_accuracy']:.2f} | "
+                f"{_fmt_ci(r, 'accuracy', 100)} | — | {r['ci_ber']:.3f} | "
+                f"{_fmt_ci(r, 'ber', 1, 3)} |"
+            )
     for n, paper in ref["forward_selection"].items():
         key = f"forward_{n}"
         if key in cls.index:
