@@ -7,6 +7,7 @@ parameters live in ``config/sections/<section>.yaml`` beside it; later files win
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -39,3 +40,16 @@ def load_workflow_config(path: str | Path = "config/config.yaml",
         with open(extra) as fh:
             _update(cfg, yaml.safe_load(fh) or {})
     return cfg
+
+
+def config_value(cfg: dict, dotted: str, section: str) -> Any:
+    """``cfg[a][b]...`` for ``dotted = "a.b..."``; a missing key names itself and the fix."""
+    node: Any = cfg
+    for key in dotted.split("."):
+        if not isinstance(node, dict) or key not in node:
+            raise ValueError(
+                f"config/sections/{section}.yaml: missing key {section}.{dotted}. "
+                f"Fix: add it (see the shipped config/sections/{section}.yaml)."
+            )
+        node = node[key]
+    return node

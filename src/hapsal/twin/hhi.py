@@ -36,6 +36,7 @@ import pandas as pd
 import yaml
 from scipy.signal import lfilter
 
+from hapsal.config import config_value
 from hapsal.twin.minjerk import mj_scalar
 from hapsal.twin.rigid_body import box_inertia, euler_xyz_from_matrix, point_inertia
 
@@ -86,13 +87,7 @@ def load_default_config(path: str | Path | None = None) -> dict:
 
 
 def _get(cfg: dict, dotted: str) -> Any:
-    node: Any = cfg
-    for key in dotted.split("."):
-        if not isinstance(node, dict) or key not in node:
-            raise ValueError(f"twin_hhi config: missing key '{dotted}'; add it to the twin_hhi "
-                             "section (see config/sections/twin_hhi.yaml)")
-        node = node[key]
-    return node
+    return config_value(cfg, dotted, "twin_hhi")
 
 
 def _num(cfg: dict, dotted: str, lo: float | None = None, hi: float | None = None) -> float:

@@ -66,6 +66,7 @@ import numpy as np
 import pandas as pd
 from scipy.signal import lfilter
 
+from hapsal.config import config_value
 from hapsal.hri.admittance import AdmittanceFilter, FirstOrderLag
 from hapsal.hri.apf import attractive_force
 from hapsal.hri.target import TargetEstimator
@@ -109,13 +110,7 @@ def _section(cfg: dict) -> dict:
 
 
 def _get(cfg: dict, path: str):
-    node = cfg
-    for key in path.split("."):
-        if not isinstance(node, dict) or key not in node:
-            raise ValueError(f"config/sections/twin_hri.yaml: missing key twin_hri.{path}; "
-                             "add it (see the shipped twin_hri.yaml)")
-        node = node[key]
-    return node
+    return config_value(cfg, path, "twin_hri")
 
 
 def _target_xy(cfg: dict, name: str) -> np.ndarray:
