@@ -17,7 +17,6 @@ from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
-from statsmodels.stats.contingency_tables import mcnemar
 
 
 def _codes(name: str, y: Sequence, classes: Sequence[str]) -> np.ndarray:
@@ -193,6 +192,9 @@ def mcnemar_paired(y_true: Sequence, pred_a: Sequence, pred_b: Sequence) -> dict
         # No discordant pair: the classifiers are indistinguishable on these samples.
         return {"b01": 0, "b10": 0, "statistic": 0.0, "pvalue": 1.0, "exact": True,
                 "n": int(t.size)}
+    # statsmodels is imported here: it costs ~1 s per job and only `compare` needs it.
+    from statsmodels.stats.contingency_tables import mcnemar
+
     res = mcnemar([[n11, b10], [b01, n00]], exact=exact, correction=True)
     return {
         "b01": b01,
