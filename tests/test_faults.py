@@ -24,100 +24,18 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from recorded_data import CONFIG, N_SAMPLES, RATE_HZ
+from recorded_data import assert_no_output as _assert_no_output
+from recorded_data import assert_one_line_error as _assert_one_line_error
+from recorded_data import hapsal as _hapsal
+from recorded_data import torque as _torque
+from recorded_data import trial_frame as _trial_frame
+from recorded_data import write_trial as _write_trial
 from workflow_copy import copy_repo
-
-from hapsal.config import load_workflow_config
-from hapsal.io.schema import CANONICAL_UNITS, required_columns
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 TEST_CONFIG = "config/test/config.yaml"
-CONFIG = load_workflow_config(ROOT / "config/config.yaml")
-IO_JSON = json.dumps(CONFIG["io"])
-RATE_HZ = 1000.0
-N_SAMPLES = 2000
-
-
-# ------------------------------------------------------------------ recorded pHHI trials
-def _trial_frame(n: int = N_SAMPLES, rate_hz: float = RATE_HZ, seed: int = 0) -> pd.DataFrame:
-    """A valid 1 kHz pHHI trial in canonical columns (docs/data_formats.md), SI units."""
-    rng = np.random.default_rng(seed)
-    cols = required_columns("hhi")
-    data = {"time": np.arange(n) / rate_hz}
-    for col in cols[1:]:
-        scale = 5.0 if "_F" in col else 0.1 if "_T" in col else 0.01
-        data[col] = scale * rng.standard_normal(n)
-    return pd.DataFrame(data, columns=cols)
-
-
-def _sidecar(scenario: str = "Sc1", rate_hz: float = RATE_HZ) -> dict:
-    sensors = CONFIG["twin_hhi"]["sensors"]
-    return {
-        "study": "hhi",
-        "subject": "R01",
-        "trial": "T01",
-        "scenario": scenario,
-        "sample_rate_hz": rate_hz,
-        "camera_rate_hz": 25,
-        "beeps_s": [0.0, 5.0],
-        "units": {c: CANONICAL_UNITS[c] for c in required_columns("hhi")},
-        "sensors": {
-            k: {
-                "position_m": sensors[k]["position_m"],
-                "rotation_sensor_to_object": sensors[k]["rotation_sensor_to_object"],
-            }
-            for k in ("E", "S")
-        },
-        "source": "recorded",
-    }
-
-
-def _write_trial(
-    folder: Path, df: pd.DataFrame, fmt: str = "parquet", name: str = "T01", **meta
-) -> Path:
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"{name}.{fmt}"
-    if fmt == "parquet":
-        df.to_parquet(path, index=False)
-    else:
-        df.to_csv(path, index=False)
-    (folder / f"{name}.json").write_text(json.dumps(_sidecar(**meta)))
-    return path
-
-
-def _hapsal(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "hapsal.cli", *args],
-        cwd=cwd, capture_output=True, text=True, timeout=120,
-    )
-
-
-def _torque(raw: Path, out: Path) -> subprocess.CompletedProcess:
-    return _hapsal(
-        "torque", "--study", "hhi", "--params-json", IO_JSON,
-        "--inputs", str(raw), "--outputs", str(out), cwd=raw.parent,
-    )
-
-
-def _assert_one_line_error(proc: subprocess.CompletedProcess, *phrases: str) -> str:
-    """Non-zero exit, stderr is exactly one 'hapsal: error:' line holding every phrase."""
-    assert proc.returncode != 0, proc.stdout + proc.stderr
-    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1, f"expected one stderr line, got:\n{proc.stderr}"
-    line = lines[0]
-    assert line.startswith("hapsal: error:"), line
-    assert "Traceback" not in proc.stderr
-    assert "Fix:" in line, line
-    for phrase in phrases:
-        assert phrase in line, f"{phrase!r} not in {line!r}"
-    return line
-
-
-def _assert_no_output(out: Path) -> None:
-    """Neither the table, its sidecar, its provenance nor an atomic-write temp file remain."""
-    assert not out.exists()
-    if out.parent.exists():
-        assert sorted(p.name for p in out.parent.iterdir()) == []
 
 
 def test_valid_trial_is_accepted(tmp_path: Path) -> None:

@@ -31,10 +31,15 @@ def _rot_x(angle: float) -> list[list[float]]:
 
 
 def make_frame(study: str = "hhi", n: int = 50, seed: int = 0) -> pd.DataFrame:
-    """Canonical frame with deterministic random channel values at the study rate."""
+    """Canonical frame with deterministic random channel values at the study rate.
+
+    Scales are those of a handled object (forces ~5 N, torques ~0.1 N*m, pose ~1 cm /
+    0.1 rad), well inside the sensors' calibrated ranges.
+    """
     rng = np.random.default_rng(seed)
     cols = required_columns(study)
-    data = rng.normal(size=(n, len(cols)))
+    scale = np.array([5.0 if "_F" in c else 0.1 if "_T" in c else 0.01 for c in cols])
+    data = rng.normal(size=(n, len(cols))) * scale
     data[:, 0] = np.arange(n) / RATE[study]
     return pd.DataFrame(data, columns=cols)
 
@@ -80,7 +85,12 @@ def write_trial(
 
 @pytest.fixture(scope="module")
 def io_cfg() -> dict:
-    return yaml.safe_load((ROOT / "config/sections/io.yaml").read_text())["io"]
+    """The shipped io section with the minimum-duration check off: the tests here use
+    4-50-sample frames (that check, like the other plausibility checks, is tested with
+    full-length trials in tests/test_plausibility.py)."""
+    cfg = yaml.safe_load((ROOT / "config/sections/io.yaml").read_text())["io"]
+    cfg["checks"]["min_duration"].update(hhi=0.0, hri=0.0)
+    return cfg
 
 
 # ----------------------------------------------------------------------------- schema / config

@@ -5,8 +5,9 @@ hand on files of their choice, e.g.::
 
     hapsal torque --study hhi --inputs raw/hhi/S01/T01.parquet --outputs /tmp/T01.parquet
 
-Each stage reads its settings from one config section: ``--config FILE`` (a full config
-YAML, default ``config/config.yaml``) or ``--params-json JSON`` (the section itself, as the
+Each stage reads its settings from one config section: ``--config FILE [FILE ...]`` (YAML
+files deep-merged over the default config, ``config/config.yaml`` and its sections, exactly
+as Snakemake's ``--configfile`` does) or ``--params-json JSON`` (the section itself, as the
 rules pass it). Outputs are written atomically with a ``.prov.json`` provenance sidecar.
 """
 
@@ -29,17 +30,18 @@ class CliError(SystemExit):
 
 # ----------------------------------------------------------------------------- helpers
 def _section(args: argparse.Namespace, name: str) -> dict:
-    """The config section ``name`` from --params-json or --config."""
+    """The config section ``name`` from --params-json, or --config merged over the defaults."""
     if getattr(args, "params_json", None):
         return json.loads(args.params_json)
-    path = Path(args.config)
-    if not path.exists():
-        raise CliError(f"{path}: config file not found. Fix: pass --config or --params-json.")
-    from hapsal.config import load_workflow_config
+    from hapsal.config import cli_config
 
-    cfg = load_workflow_config(path)
+    files = args.config if isinstance(args.config, list) else [args.config]
+    for f in files:
+        if not Path(f).exists():
+            raise CliError(f"{f}: config file not found. Fix: pass --config or --params-json.")
+    cfg = cli_config(files)
     if name not in cfg:
-        raise CliError(f"{path}: no section '{name}' (nor config/sections/{name}.yaml). "
+        raise CliError(f"{files[-1]}: no section '{name}' (nor config/sections/{name}.yaml). "
                        "Fix: add it or pass --params-json.")
     return cfg[name]
 
@@ -64,7 +66,8 @@ def _read_json(path: str | Path) -> dict:
 
 
 def _add_config_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--config", default="config/config.yaml", help="full config YAML")
+    p.add_argument("--config", nargs="+", default=["config/config.yaml"],
+                   help="config YAML file(s), deep-merged over the defaults like --configfile")
     p.add_argument("--params-json", default=None, help="the stage's config section as JSON")
 
 
@@ -120,6 +123,17 @@ def cmd_simulate_hri(args: argparse.Namespace) -> None:
 
 
 # ----------------------------------------------------------------------------- torque
+def _subject_io(args: argparse.Namespace) -> dict:
+    """The io section, merged with --import-spec (a subject's import.yaml) if given."""
+    io_cfg = _section(args, "io")
+    if getattr(args, "import_spec", None):
+        from hapsal.io.importspec import load_import_spec, subject_io
+
+        io_cfg = subject_io(io_cfg, load_import_spec(args.import_spec, args.study),
+                            args.import_spec)
+    return io_cfg
+
+
 def cmd_torque(args: argparse.Namespace) -> None:
     """Import (validate) raw trials and sum torques in the object frame (eq. 2.1)."""
     from hapsal.io.atomic import write_json, write_parquet
@@ -128,12 +142,16 @@ def cmd_torque(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
     from hapsal.torque.summation import torque_table, torque_units
 
-    io_cfg = _section(args, "io")
+    io_cfg = _subject_io(args)
     partners = PARTNERS[args.study]
     pairs = _pairs(args.inputs, args.outputs)
     # Validate every input before writing anything, so a bad trial leaves no outputs.
-    loaded = [load_trial(Path(raw_path), args.study, io_cfg) for raw_path, _ in pairs]
+    loaded = [load_trial(Path(raw_path), args.study, io_cfg, args.subject)
+              for raw_path, _ in pairs]
+    spec = (io_cfg.get("subject") or {}).get("import_spec")
     for (raw_path, out_path), (raw, meta) in zip(pairs, loaded, strict=True):
+        for line in meta["warnings"]:
+            print(f"hapsal: warning: {line}", file=sys.stderr)
         table = torque_table(raw, meta["sensors"], partners)
         write_parquet(table, out_path)
         side = {
@@ -143,8 +161,12 @@ def cmd_torque(args: argparse.Namespace) -> None:
         }
         side["units"] = torque_units(partners)
         side["frames"] = "object frame (docs/data_formats.md); pose in the world frame"
+        if meta["warnings"]:
+            side["warnings"] = meta["warnings"]
         write_json(side, Path(out_path).with_suffix(".json"))
-        write_provenance(out_path, [raw_path, _sidecar_of(raw_path)], io_cfg, "torque")
+        inputs = [raw_path] + [p for p in (_sidecar_of(raw_path), spec)
+                               if p and Path(p).is_file()]
+        write_provenance(out_path, inputs, io_cfg, "torque")
 
 
 # ----------------------------------------------------------------------------- segments
@@ -224,9 +246,11 @@ def cmd_features(args: argparse.Namespace) -> None:
     cfg = _section(args, "features")
     partners = PARTNERS[args.study]
     frames = []
+    rates = {}
     for torque_path, seg_path in zip(args.torque, args.segments, strict=True):
         meta = _read_json(Path(torque_path).with_suffix(".json"))
         table = pd.read_parquet(torque_path)
+        rates[str(meta["trial"])] = float(meta["sample_rate_hz"])
         feats = metrics_from_torque_table(table, partners=partners, eps=cfg["eps"])
         labels = label_samples(table["time"].to_numpy(), pd.read_csv(seg_path))
         keep = labels != ""
@@ -244,24 +268,62 @@ def cmd_features(args: argparse.Namespace) -> None:
     if not np.isfinite(out.select_dtypes("number").to_numpy()).all():
         raise ValueError(f"{args.out}: non-finite feature values. Fix: report this as a bug "
                          "(hapsal.features.metrics must never emit NaN/inf).")
-    write_parquet(out, args.out)
+    # Each trial keeps its recorded rate; the dataset stage reads it from here.
+    write_parquet(out, args.out, metadata={"sample_rate_hz": rates})
     write_provenance(args.out, list(args.torque) + list(args.segments), cfg, "features")
 
 
-def cmd_dataset(args: argparse.Namespace) -> None:
-    """Pool subjects' features and decimate to the classification rate (2.4.2)."""
-    import pandas as pd
-
-    from hapsal.classification.selection import decimate
+def cmd_import_features(args: argparse.Namespace) -> None:
+    """Feature-level subject: per-trial tables of the 30 plane-based metrics (2.4.1)."""
     from hapsal.io.atomic import write_parquet
+    from hapsal.io.feature_tables import import_feature_subject
     from hapsal.report.provenance import write_provenance
 
-    df = pd.concat([pd.read_parquet(p) for p in args.inputs], ignore_index=True)
-    df = decimate(df, args.source_rate_hz, args.rate_hz)
+    io_cfg = _subject_io(args)
+    subj = io_cfg.get("subject") or {}
+    scenarios = {**dict(t.split(":") for t in args.trials), **(subj.get("scenarios") or {})}
+    table, rates = import_feature_subject(
+        args.inputs, args.subject, scenarios, subj.get("features"), args.classes,
+        subj.get("sample_rate_hz"), subj.get("time_source", "column"),
+    )
+    write_parquet(table, args.out, metadata={"sample_rate_hz": rates})
+    extra = [Path(p).with_name(Path(p).name.split(".")[0] + ".annotation.csv")
+             for p in args.inputs]
+    spec = subj.get("import_spec")
+    inputs = list(args.inputs) + [str(p) for p in extra if p.is_file()] + (
+        [spec] if spec and Path(spec).is_file() else [])
+    write_provenance(args.out, inputs, io_cfg, "import_features")
+
+
+def cmd_dataset(args: argparse.Namespace) -> None:
+    """Pool subjects' features and decimate to the classification rate (2.4.2).
+
+    Each trial's recording rate comes from its feature table (``sample_rate_hz`` per trial
+    in the Parquet metadata, written by ``hapsal features`` / ``hapsal import-features``);
+    ``--source-rate-hz`` is only the fallback for tables without it.
+    """
+    import numpy as np
+    import pandas as pd
+
+    from hapsal.classification.models import decimate
+    from hapsal.io.atomic import write_parquet
+    from hapsal.io.feature_tables import trial_rates
+    from hapsal.report.provenance import write_provenance
+
+    frames, rows_rate, used = [], [], {}
+    for path in args.inputs:
+        df = pd.read_parquet(path)
+        rates = trial_rates(path, df, args.source_rate_hz)
+        frames.append(df)
+        rows_rate.append(df["trial"].astype(str).map(rates).to_numpy(dtype=float))
+        used[str(path)] = rates
+    df = pd.concat(frames, ignore_index=True)
+    df = decimate(df, np.concatenate(rows_rate), args.rate_hz)
     write_parquet(df, args.out)
     write_provenance(
         args.out, args.inputs,
-        {"source_rate_hz": args.source_rate_hz, "rate_hz": args.rate_hz}, "dataset",
+        {"source_rate_hz": args.source_rate_hz, "rate_hz": args.rate_hz,
+         "trial_rates_hz": used}, "dataset",
     )
 
 
@@ -288,6 +350,13 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
         features = list(pd.read_csv(args.features_list)["feature"])[: args.n_features]
     else:
         features = feature_set(args.feature_set, partners=PARTNERS[args.study])
+    # Feature-level subjects have no space-based metrics: FSB/TSB/WSB runs leave them out.
+    from hapsal.io.feature_tables import subjects_with_features
+
+    df, excluded = subjects_with_features(df, features)
+    for subject in excluded:
+        print(f"hapsal: note: subject {subject} has no {args.feature_set} features; "
+              "left out of this run", file=sys.stderr)
     if args.held_out:
         train, test = loso_split(df, args.held_out)
     else:
@@ -315,6 +384,7 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
         "feature_set": args.feature_set, "features": features,
         "held_out": args.held_out, "n_train": int(len(train)), "n_test": int(len(test)),
         **{k: v for k, v in res.items() if k != "confusion"},
+        **({"excluded_subjects": excluded} if excluded else {}),
     }
     write_json(summary, out / "metrics.json")
     conf = pd.DataFrame(res["confusion"], index=classes, columns=classes)
@@ -437,6 +507,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--study", choices=["hhi", "hri"], default="hhi")
     p.add_argument("--inputs", nargs="+", required=True)
     p.add_argument("--outputs", nargs="+", required=True)
+    p.add_argument("--subject", default=None, help="subject id (checked against sidecars)")
+    p.add_argument("--import-spec", default=None, help="the subject's import.yaml")
     p.set_defaults(func=cmd_torque)
 
     p = sub.add_parser("segment", help="behaviour segmentation (2.1.5)")
@@ -463,9 +535,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_features)
 
+    p = sub.add_parser("import-features", help="feature-level subject (30 plane-based "
+                       "metrics per trial) -> features table")
+    _add_config_args(p)
+    p.add_argument("--study", choices=["hhi"], default="hhi")
+    p.add_argument("--subject", required=True)
+    p.add_argument("--trials", nargs="+", required=True, help="TRIAL:SCENARIO ...")
+    p.add_argument("--inputs", nargs="+", required=True, help="per-trial feature tables")
+    p.add_argument("--classes", nargs="+", required=True)
+    p.add_argument("--import-spec", default=None, help="the subject's import.yaml")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_import_features)
+
     p = sub.add_parser("dataset", help="pool and decimate features")
     p.add_argument("--inputs", nargs="+", required=True)
-    p.add_argument("--source-rate-hz", type=float, required=True)
+    p.add_argument("--source-rate-hz", type=float, default=None,
+                   help="fallback rate for feature tables that do not record theirs")
     p.add_argument("--rate-hz", type=float, default=None)
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_dataset)

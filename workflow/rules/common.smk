@@ -68,11 +68,16 @@ def load_subject_sheet(path):
                 f"{path}: subject {row.subject}: 'seed' is empty for a simulated subject. "
                 "Fix: give an integer seed."
             )
-        if row.source == "recorded":
+        if row.source == "features" and row.study != "hhi":
+            _fail(
+                f"{path}: subject {row.subject}: source 'features' is for pHHI (Chapter 2) "
+                "subjects only. Fix: set study hhi or give the raw trials (recorded)."
+            )
+        if row.source in ("recorded", "features"):
             if not row.path:
                 _fail(
-                    f"{path}: subject {row.subject}: 'path' is empty for a recorded subject. "
-                    "Fix: point it at the folder holding the subject's trial files."
+                    f"{path}: subject {row.subject}: 'path' is empty for a {row.source} "
+                    "subject. Fix: point it at the folder holding the subject's trial files."
                 )
             if not Path(row.path).is_dir() or not any(Path(row.path).iterdir()):
                 _fail(
@@ -83,6 +88,45 @@ def load_subject_sheet(path):
 
 
 SUBJECTS = load_subject_sheet(config["subjects"])
+
+
+def _subject_io_params():
+    """Per-subject io config: the global section merged with the folder's import.yaml.
+
+    Passed as the subject's torque (or feature-import) parameter, so editing one subject's
+    import.yaml re-runs only that subject's jobs and the aggregates.
+    """
+    from hapsal.io.importspec import import_spec_path, load_import_spec, subject_io
+
+    params, specs = {}, {}
+    for row in SUBJECTS.itertuples():
+        spec_file = import_spec_path(row.path) if row.source != "simulated" else None
+        spec = load_import_spec(spec_file, row.study) if spec_file else None
+        merged = subject_io(config["io"], spec, spec_file)
+        params[row.subject] = json.dumps(merged, sort_keys=True, separators=(",", ":"))
+        specs[row.subject] = spec_file
+    return params, specs
+
+
+SUBJECT_IO, IMPORT_SPECS = _subject_io_params()
+
+
+def subject_io_param(subject):
+    """Canonical JSON of one subject's io config (global io + its import.yaml)."""
+    return SUBJECT_IO[subject]
+
+
+def import_files(subject, study, trials):
+    """A recorded subject's import.yaml and sidecars (inputs of its torque job)."""
+    row = SUBJECTS.loc[subject]
+    if row["source"] == "simulated":
+        return []
+    files = [str(IMPORT_SPECS[subject])] if IMPORT_SPECS[subject] else []
+    for trial in trials:
+        side = Path(row["path"]) / f"{trial}.json"
+        if side.exists():
+            files.append(str(side))
+    return files
 
 
 def _check_orphan_raw_folders():
@@ -128,6 +172,10 @@ HHI_SCENARIO = {
 HHI_TRIALS = list(HHI_SCENARIO)
 HHI_SUBJECTS = subjects("hhi")
 HHI_SIMULATED = subjects("hhi", source="simulated")
+# Subjects with raw trials (torque, segments, features); `source: features` subjects join
+# at the dataset stage with their plane-based feature tables.
+HHI_FEATURE_LEVEL = subjects("hhi", source="features")
+HHI_RAW_SUBJECTS = [s for s in HHI_SUBJECTS if s not in HHI_FEATURE_LEVEL]
 
 
 def hhi_trial_args(wildcards=None):
@@ -149,6 +197,19 @@ def raw_trial(study, subject, trial):
     )
 
 
+def feature_trial(subject, trial):
+    """Per-trial feature table of a `source: features` subject (.mat, .csv or .parquet)."""
+    row = SUBJECTS.loc[subject]
+    for ext in ("mat", "csv", "parquet"):
+        cand = Path(row["path"]) / f"{trial}.{ext}"
+        if cand.exists():
+            return str(cand)
+    _fail(
+        f"{config['subjects']}: subject {subject}: no feature table {trial}.mat/.csv/.parquet "
+        f"in '{row['path']}'. Fix: add the trial or correct the path."
+    )
+
+
 def annotation_dir(subject, study):
     row = SUBJECTS.loc[subject]
     return row["path"] if row["source"] == "recorded" else ""
@@ -167,7 +228,7 @@ def all_targets():
     if HHI_SUBJECTS:
         targets += expand(
             "results/hhi/torque/{subject}/{trial}.parquet",
-            subject=HHI_SUBJECTS,
+            subject=HHI_RAW_SUBJECTS,
             trial=HHI_TRIALS,
         )
         if stage_on("chapter2"):
@@ -269,7 +330,7 @@ def _first_trial(scenario):
     return next(t for t, s in HHI_SCENARIO.items() if s == scenario)
 
 
-FIG25_SUBJECT = HHI_SUBJECTS[0] if HHI_SUBJECTS else None
+FIG25_SUBJECT = HHI_RAW_SUBJECTS[0] if HHI_RAW_SUBJECTS else None
 FIG25_TRIALS = [_first_trial(s) for s in ("Sc4", "Sc5") if s in HHI_SCENARIO.values()]
 
 
@@ -306,7 +367,7 @@ def all_targets_without_report():
     if HHI_SUBJECTS:
         targets += expand(
             "results/hhi/torque/{subject}/{trial}.parquet",
-            subject=HHI_SUBJECTS,
+            subject=HHI_RAW_SUBJECTS,
             trial=HHI_TRIALS,
         )
         if stage_on("chapter2"):

@@ -74,9 +74,9 @@ rule torque_hri:
         mem_mb=1000,
         runtime=10,
     params:
-        cfg=lambda w: section("io"),
+        cfg=lambda w: subject_io_param(w.subject),
     shell:
-        "hapsal torque --study hri --params-json {params.cfg:q}"
+        "hapsal torque --study hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --inputs {input.raw} --outputs {output.table} > {log} 2>&1"
 
 

@@ -6,8 +6,10 @@
 * :func:`split_trial_ids` / :func:`split_trials` — the trial-wise protocol: 8 of 12 trials of
   every subject train, the other 4 test (pHHI); 24 / 8 of 32 in pHRI (Section 3.2.1.3).
 * :func:`loso_split` / :func:`loso_predictions` — leave-one-subject-out (L1O, Section 2.4.2).
-* :func:`decimate` — keep every k-th sample per trial (consecutive 1 kHz samples are nearly
-  identical; decimating bounds the training cost without changing the protocol).
+* :func:`decimate` — thin each trial to the classification rate (every k-th sample for an
+  integer ratio, the first sample after each target-grid point otherwise; consecutive
+  1 kHz samples are nearly identical, so this bounds the training cost without changing
+  the protocol).
 
 Dataset DataFrames have the columns ``subject, trial, label`` and the feature columns
 (docs/data_formats.md, "Features").
@@ -161,32 +163,66 @@ def loso_split(df: pd.DataFrame, held_out_subject: str) -> tuple[pd.DataFrame, p
     return df.loc[~is_test], df.loc[is_test]
 
 
-def decimate(
-    df: pd.DataFrame, source_rate_hz: float, target_rate_hz: float | None
-) -> pd.DataFrame:
-    """Keep every k-th row within each (subject, trial), k = round(source / target).
+def _stride_fraction(source_hz: float, target_hz: float) -> tuple[int, int]:
+    """target / source as a fraction p / q <= 1 (an integer ratio k gives exactly 1 / k)."""
+    from fractions import Fraction
 
-    Rows are assumed in time order within a trial; the first row of each trial is kept.
-    ``target_rate_hz`` None or equal to the source rate returns ``df`` unchanged. Raises
-    ``ValueError`` when the ratio is not (close to) an integer >= 1.
+    ratio = source_hz / target_hz
+    k = round(ratio)
+    if k >= 1 and abs(ratio - k) <= 1e-6 * k:
+        return 1, int(k)
+    frac = (Fraction(target_hz) / Fraction(source_hz)).limit_denominator(10_000)
+    return frac.numerator, frac.denominator
+
+
+def decimate(
+    df: pd.DataFrame, source_rate_hz: float | Sequence[float] | np.ndarray | pd.Series,
+    target_rate_hz: float | None,
+) -> pd.DataFrame:
+    """Thin each (subject, trial) to ``target_rate_hz`` rows per second of recording.
+
+    ``source_rate_hz`` is one rate for all rows or the recording rate of each row (trials
+    recorded at different rates, e.g. 120 Hz next to 1 kHz). Within a trial, row ``i``
+    (position among that trial's rows, in time order) is kept iff
+    ``(i * p) mod q < p`` with ``p / q = target / source``: the first row at or after each
+    point ``k / target`` of the target grid. For an integer ratio ``k`` this is every
+    k-th row from the first; for a non-integer one (120 Hz -> 50 Hz: rows 0, 3, 5, 8, 10,
+    12, ...) the kept rows lie at most one source sample after the grid points.
+    Rows are training samples, not a signal to reconstruct, so nothing is filtered: a
+    low-pass would change the [0, 1]-bounded metric values and smear labels across
+    behaviour boundaries. ``target_rate_hz`` None (or equal to every source rate) returns
+    ``df`` unchanged; a trial recorded slower than the target is an error (no upsampling).
     """
-    if target_rate_hz is None or float(target_rate_hz) == float(source_rate_hz):
+    if target_rate_hz is None:
         return df
-    src, tgt = float(source_rate_hz), float(target_rate_hz)
-    if src <= 0 or tgt <= 0:
+    tgt = float(target_rate_hz)
+    scalar = np.ndim(source_rate_hz) == 0
+    src = np.full(len(df), float(source_rate_hz)) if scalar else \
+        np.asarray(source_rate_hz, dtype=np.float64)
+    if len(src) != len(df):
+        raise ValueError(f"decimate: {len(src)} source rates for {len(df)} rows.")
+    if tgt <= 0 or (src <= 0).any() or not np.isfinite(src).all():
         raise ValueError(
-            f"decimate: rates must be positive (source={src} Hz, target={tgt} Hz)."
+            f"decimate: rates must be positive (source={np.unique(src)} Hz, target={tgt} Hz)."
         )
-    ratio = src / tgt
-    k = int(round(ratio))
-    if k < 1 or abs(ratio - k) > 1e-6 * max(k, 1):
-        raise ValueError(
-            f"classification.decimate_target_hz={tgt}: source rate {src} Hz is not an integer "
-            f"multiple of it (ratio {ratio:.4g}); choose a divisor of {src:g} Hz or null."
-        )
+    if (src == tgt).all():
+        return df
     _require_columns(df, ["subject", "trial"], "decimate")
-    pos = df.groupby(["subject", "trial"], sort=False).cumcount().to_numpy()
-    return df.loc[pos % k == 0]
+    slow = src < tgt * (1 - 1e-9)
+    if slow.any():
+        row = df.iloc[int(np.argmax(slow))]
+        raise ValueError(
+            f"classification rate_hz={tgt:g}: subject {row['subject']} trial {row['trial']} "
+            f"was recorded at {src[np.argmax(slow)]:g} Hz, below it (rows are never "
+            f"upsampled). Fix: set rate_hz to at most {src.min():g} Hz or null."
+        )
+    pos = df.groupby(["subject", "trial"], sort=False).cumcount().to_numpy(dtype=np.int64)
+    p = np.empty(len(df), dtype=np.int64)
+    q = np.empty(len(df), dtype=np.int64)
+    for rate in np.unique(src):
+        sel = src == rate
+        p[sel], q[sel] = _stride_fraction(float(rate), tgt)
+    return df.loc[(pos * p) % q < p]
 
 
 def fit_predict(

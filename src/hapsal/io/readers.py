@@ -210,31 +210,69 @@ def _matrix(value: Any, shape: tuple[int, ...], path: Path, field: str) -> np.nd
     return arr
 
 
-def read_sidecar(path: Path) -> dict:
+_GEOMETRY_KEYS = ("position_m", "rotation_sensor_to_object")
+
+
+def _fill_defaults(meta: dict, defaults: Mapping[str, Any]) -> dict:
+    """Sidecar keys it leaves out, taken from the subject's import spec / io defaults."""
+    out = dict(meta)
+    for key in ("study", "scenario", "sample_rate_hz", "subject", "trial"):
+        if key not in out and defaults.get(key) is not None:
+            out[key] = defaults[key]
+    out.setdefault("units", {})
+    sensors = out.get("sensors", {})
+    if isinstance(sensors, dict) and defaults.get("sensors"):
+        sensors = {k: dict(v) if isinstance(v, dict) else v for k, v in sensors.items()}
+        for partner, geo in defaults["sensors"].items():
+            entry = sensors.setdefault(partner, {})
+            if isinstance(entry, dict):
+                for key in _GEOMETRY_KEYS:
+                    if key not in entry and key in geo:
+                        entry[key] = geo[key]
+        out["sensors"] = sensors
+    return out
+
+
+def read_sidecar(path: Path, defaults: Mapping[str, Any] | None = None) -> dict:
     """Read and validate a trial's sidecar JSON (docs/data_formats.md).
 
     ``path`` is the sidecar or the trial file (its ``.json`` sibling is used). Required
     keys: study, scenario, sample_rate_hz (> 0), units (column -> unit) and sensors with,
     for each partner of the study, ``position_m`` (3) and ``rotation_sensor_to_object``
     (3x3, orthonormal with det +1 within :data:`ROTATION_TOLERANCE`).
+
+    ``defaults`` (from the subject's ``import.yaml`` and ``io`` config, see
+    :func:`hapsal.io.importspec.sidecar_defaults`) fill keys the sidecar leaves out:
+    study, scenario, sample_rate_hz, subject, trial and the sensor geometry; ``units``
+    then defaults to ``{}`` (the config's units apply). With a ``scenario`` default the
+    sidecar file itself may be absent.
     """
     spath = sidecar_path(Path(path))
-    if not spath.is_file():
+    if spath.is_file():
+        try:
+            meta = json.loads(spath.read_text(encoding="utf-8"))
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise input_error(spath, "file", f"invalid JSON ({exc})",
+                              "fix or re-write it") from exc
+        if not isinstance(meta, dict):
+            raise input_error(spath, "file", "top level is not an object",
+                              "write a JSON object")
+    elif defaults and defaults.get("scenario") is not None:
+        meta = {}
+    else:
         raise input_error(
             spath,
             "file",
             "sidecar not found",
-            f"write {spath.name} beside the trial with keys {list(SIDECAR_REQUIRED_KEYS)}",
+            f"write {spath.name} beside the trial with keys {list(SIDECAR_REQUIRED_KEYS)}, "
+            "or give the subject an import.yaml with the trial's scenario (docs/data_formats.md)",
         )
-    try:
-        meta = json.loads(spath.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise input_error(spath, "file", f"invalid JSON ({exc})", "fix or re-write it") from exc
-    if not isinstance(meta, dict):
-        raise input_error(spath, "file", "top level is not an object", "write a JSON object")
+    if defaults:
+        meta = _fill_defaults(meta, defaults)
     missing = [k for k in SIDECAR_REQUIRED_KEYS if k not in meta]
     if missing:
-        raise input_error(spath, "keys", f"missing key(s) {missing}", "add them to the sidecar")
+        raise input_error(spath, "keys", f"missing key(s) {missing}",
+                          "add them to the sidecar (or to the subject's import.yaml)")
     study = meta["study"]
     if study not in PARTNERS:
         raise input_error(spath, "study", f"unknown study {study!r}", f"use {sorted(PARTNERS)}")
@@ -264,12 +302,14 @@ def read_sidecar(path: Path) -> dict:
     if not isinstance(sensors, dict):
         raise input_error(spath, "sensors", "must be an object per partner", "fix it")
     for partner in PARTNERS[study]:
-        if not isinstance(sensors.get(partner), dict):
+        entry = sensors.get(partner)
+        if not isinstance(entry, dict) or not all(k in entry for k in _GEOMETRY_KEYS):
             raise input_error(
                 spath,
                 f"sensors.{partner}",
                 "missing sensor geometry",
-                "add position_m and rotation_sensor_to_object for this partner",
+                "add position_m and rotation_sensor_to_object for this partner "
+                "(sidecar, or sensors in the subject's import.yaml)",
             )
         geo = sensors[partner]
         _matrix(geo.get("position_m"), (3,), spath, f"sensors.{partner}.position_m")
@@ -394,19 +434,24 @@ def resolve_units(
     column_map: Mapping[str, str] | None,
     study: str,
     path: Path | None,
+    fixed: Mapping[str, str] | None = None,
 ) -> dict[str, str]:
     """Declared unit of every required column: sidecar (canonical or recorded key) > config.
 
-    Raises if any required column has no declared unit, or a unit is unknown / of the
-    wrong dimension.
+    ``fixed`` units win over both (columns the importer made itself: a time derived from
+    the rate is in s, Euler angles converted from quaternions/matrices in rad). Raises if
+    any required column has no declared unit, or a unit is unknown / of the wrong dimension.
     """
     sidecar_units = dict(sidecar_units or {})
     config_units = dict(config_units or {})
     column_map = dict(column_map or {})
+    fixed = dict(fixed or {})
     resolved: dict[str, str] = {}
     for col in required_columns(study):
         rec = column_map.get(col, col)
-        if col in sidecar_units:
+        if col in fixed:
+            resolved[col] = fixed[col]
+        elif col in sidecar_units:
             resolved[col] = sidecar_units[col]
         elif rec in sidecar_units:
             resolved[col] = sidecar_units[rec]
@@ -436,25 +481,58 @@ def _cfg_section(io_cfg: Mapping[str, Any], key: str, study: str) -> dict:
     return dict(value)
 
 
-def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any]) -> tuple[pd.DataFrame, dict]:
+def _orientation_spec(meta: Mapping[str, Any], io_cfg: Mapping[str, Any], study: str,
+                      spath: Path) -> tuple[str, list[str] | None]:
+    """Orientation format and recorded columns: sidecar ``orientation`` > io / import spec."""
+    spec = meta.get("orientation")
+    where = spath
+    if spec is None:
+        spec = _cfg_section(io_cfg, "orientation", study)
+        where = None
+    if not isinstance(spec, Mapping):
+        raise input_error(where, "orientation", f"must be a mapping, got {spec!r}",
+                          "write {'format': ..., 'columns': [...]}")
+    fmt = spec.get("format", "euler_xyz")
+    cols = spec.get("columns")
+    if cols is not None and (not isinstance(cols, list) or not all(
+            isinstance(c, str) and c for c in cols)):
+        raise input_error(where, "orientation.columns", f"must be a list of names, got {cols!r}",
+                          "list the recorded column names in the format's order")
+    return fmt, cols
+
+
+def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
+               subject: str | None = None) -> tuple[pd.DataFrame, dict]:
     """Read, map, convert and validate one raw trial -> (canonical frame, meta).
 
-    Steps: :func:`read_table`; :func:`read_sidecar`; :func:`apply_column_map` with
-    ``io_cfg["column_map"][study]``; required channels present; units from the sidecar or
-    ``io_cfg["units"][study]`` converted to SI; :func:`hapsal.io.validate.validate_trial`
-    with ``gap_policy`` (default ``"error"``), ``max_gap_samples`` (5) and
-    ``rate_tolerance`` (0.01). ``io_cfg`` is the ``io:`` config section.
+    Steps: :func:`read_table`; :func:`read_sidecar` (missing keys filled from the subject's
+    import spec, :func:`hapsal.io.importspec.sidecar_defaults`); the orientation converted
+    to ``rot_x rot_y rot_z`` (:mod:`hapsal.io.orientation`); :func:`apply_column_map` with
+    ``io_cfg["column_map"][study]``; ``time`` derived as ``row / sample_rate_hz`` when the
+    import spec says ``time_source: sample_rate``; required channels present; units from the
+    sidecar or ``io_cfg["units"][study]`` converted to SI;
+    :func:`hapsal.io.validate.validate_trial` with ``gap_policy`` (default ``"error"``),
+    ``max_gap_samples`` (5) and ``rate_tolerance`` (0.01); then the plausibility checks
+    (:func:`hapsal.io.plausibility.run_checks`, ``io_cfg["checks"]``). ``io_cfg`` is the
+    ``io:`` config section, merged with the subject's ``import.yaml``
+    (:func:`hapsal.io.importspec.subject_io`). ``subject`` (the subject sheet's id) must
+    match the sidecar's ``subject`` if it has one.
 
     The frame is float64 with canonical columns (``ctrl_*`` last, pHRI only). ``meta`` is
     the sidecar with ``units`` set to the canonical units and ``units_declared`` (the
-    recorded units), ``column_map`` (applied), ``dropped_columns`` and
-    ``interpolated_gaps`` (``[{column, row, length}]``) added.
+    recorded units), ``column_map`` (applied), ``orientation`` (format and columns used),
+    ``time_source``, ``dropped_columns``, ``interpolated_gaps`` (``[{column, row,
+    length}]``) and ``warnings`` (checks whose policy is ``warn``) added.
     """
+    from hapsal.io import plausibility
+    from hapsal.io.importspec import sidecar_defaults
+    from hapsal.io.orientation import EULER_COLUMNS, orientation_to_euler
+
     path = Path(path)
     io_cfg = dict(io_cfg or {})
     required_columns(study)  # validates study
     df = read_table(path)
-    meta = read_sidecar(path)
+    meta = read_sidecar(path, sidecar_defaults(io_cfg, study, path, subject))
     spath = sidecar_path(path)
     if meta["study"] != study:
         raise input_error(
@@ -463,15 +541,36 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any]) -> tuple[pd.Da
             f"sidecar says {meta['study']!r}, pipeline expects {study!r}",
             "put the trial under the right study directory or fix the sidecar",
         )
+    if subject is not None and str(meta.get("subject", subject)) != subject:
+        raise input_error(spath, "subject", f"sidecar says {meta['subject']!r}, the subject "
+                          f"sheet row is {subject!r}", "fix the sidecar or the sheet")
+    meta.setdefault("subject", subject)
+    meta.setdefault("trial", path.stem)
+    fmt, orient_cols = _orientation_spec(meta, io_cfg, study, spath)
+    df, orient_used = orientation_to_euler(df, fmt, orient_cols, path)
     column_map = _cfg_section(io_cfg, "column_map", study)
     mapped = apply_column_map(df, column_map, path, study=study)
+    time_source = (io_cfg.get("subject") or {}).get("time_source", "column")
+    dropped_time = []
+    if time_source == "sample_rate":
+        # No time column of its own: row i was sampled at i / sample_rate_hz (s), so the
+        # first row is t = 0 (the grasp beep / start message, as for a recorded time).
+        if "time" in mapped.columns:
+            dropped_time = [str(column_map.get("time", "time"))]
+            mapped = mapped.drop(columns=["time"])
+        mapped.insert(0, "time", np.arange(len(mapped)) / float(meta["sample_rate_hz"]))
     _validate.check_required_columns(mapped, study, path)
     declared = resolve_units(
-        meta["units"], _cfg_section(io_cfg, "units", study), column_map, study, spath
+        meta["units"], _cfg_section(io_cfg, "units", study), column_map, study, spath,
+        fixed={
+            **({"time": "s"} if time_source == "sample_rate" else {}),
+            # Quaternions and matrices are unit-free; their Euler angles come out in rad.
+            **({c: "rad" for c in EULER_COLUMNS} if fmt != "euler_xyz" else {}),
+        },
     )
     converted = convert_units(mapped, declared, path)
     keep = _validate.canonical_columns(list(converted.columns), study)
-    dropped = [str(c) for c in converted.columns if c not in keep]
+    dropped = dropped_time + [str(c) for c in converted.columns if c not in keep]
 
     canonical_units = {c: CANONICAL_UNITS[c] for c in required_columns(study)}
     out_meta = dict(meta)
@@ -481,6 +580,8 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any]) -> tuple[pd.Da
         **canonical_units,
     }
     out_meta["column_map"] = column_map
+    out_meta["orientation"] = {"format": fmt, "columns": orient_used or list(EULER_COLUMNS)}
+    out_meta["time_source"] = time_source
     out_meta["dropped_columns"] = dropped
 
     channels = [c for c in required_columns(study) if c != "time"]
@@ -498,4 +599,8 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any]) -> tuple[pd.Da
                 for s, n in zip(starts, lengths, strict=True)
             ]
     out_meta["interpolated_gaps"] = gaps
+    out_meta["warnings"] = plausibility.run_checks(
+        frame, out_meta, study, path, io_cfg.get("checks"),
+        _cfg_section(io_cfg, "sensors", study), time_from_rate=time_source == "sample_rate",
+    )
     return frame, out_meta

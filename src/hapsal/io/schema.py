@@ -16,11 +16,14 @@ from os import PathLike
 __all__ = [
     "CANONICAL_UNITS",
     "CTRL_PREFIX",
+    "DEFAULT_CALIBRATION",
     "FT_AXES",
     "HapsalInputError",
     "NOMINAL_RATE_HZ",
     "PARTNERS",
     "POSE_COLUMNS",
+    "RATE_RANGE_HZ",
+    "SENSOR_CALIBRATIONS",
     "STUDIES",
     "UNIT_TABLE",
     "ft_columns",
@@ -58,6 +61,30 @@ KNOWN_SCENARIOS: dict[str, tuple[str, ...]] = {
 
 #: Nominal DAQ rates (1 kHz pHHI, 125 Hz pHRI); the check uses the sidecar's declared rate.
 NOMINAL_RATE_HZ: dict[str, float] = {"hhi": 1000.0, "hri": 125.0}
+
+#: Sensor rates the pipeline accepts (Hz): from 100 Hz motion-capture-synchronised loggers
+#: to 2 kHz DAQs. Trials keep their own rate through torque and features.
+RATE_RANGE_HZ: tuple[float, float] = (100.0, 2000.0)
+
+#: Calibrated sensing ranges of the ATI Mini40 (pHHI, Sec. 2.1.1) and Mini45 (pHRI,
+#: Sec. 3.1.1) metric calibrations, from the vendor's datasheets (ATI Industrial
+#: Automation, "Mini40" / "Mini45" F/T sensor specifications): name ->
+#: ((Fx, Fy, Fz) in N, (Tx, Ty, Tz) in N*m). A reading beyond the calibrated range is not
+#: a measurement (the gauges or the DAQ saturate); check the sensor's own calibration
+#: certificate and declare it per sensor (``calibration`` or ``range_force_n`` /
+#: ``range_torque_nm``) if it differs.
+SENSOR_CALIBRATIONS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]]] = {
+    "Mini40/SI-20-1": ((20.0, 20.0, 60.0), (1.0, 1.0, 1.0)),
+    "Mini40/SI-40-2": ((40.0, 40.0, 120.0), (2.0, 2.0, 2.0)),
+    "Mini40/SI-80-4": ((80.0, 80.0, 240.0), (4.0, 4.0, 4.0)),
+    "Mini45/SI-145-5": ((145.0, 145.0, 290.0), (5.0, 5.0, 5.0)),
+    "Mini45/SI-290-10": ((290.0, 290.0, 580.0), (10.0, 10.0, 10.0)),
+    "Mini45/SI-580-20": ((580.0, 580.0, 1160.0), (20.0, 20.0, 20.0)),
+}
+
+#: Calibration assumed when neither the sidecar, the import spec nor ``io.sensors``
+#: names one (the shipped ``config/sections/io.yaml`` always does).
+DEFAULT_CALIBRATION: dict[str, str] = {"hhi": "Mini40/SI-40-2", "hri": "Mini45/SI-145-5"}
 
 FT_AXES: tuple[str, ...] = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
 POSE_COLUMNS: tuple[str, ...] = ("pos_x", "pos_y", "pos_z", "rot_x", "rot_y", "rot_z")

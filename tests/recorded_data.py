@@ -1,0 +1,109 @@
+"""Small recorded pHHI trials for the CLI-level fault and plausibility tests.
+
+``trial_frame`` is a valid 1 kHz trial in canonical columns and SI units (forces ~5 N,
+torques ~0.1 N*m: well inside the Mini40 SI-40-2 range), 6 s long (the pHHI minimum is
+5 s); tests corrupt it to trip one check at a time.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from hapsal.config import load_workflow_config
+from hapsal.io.schema import CANONICAL_UNITS, required_columns
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = load_workflow_config(ROOT / "config/config.yaml")
+IO_JSON = json.dumps(CONFIG["io"])
+RATE_HZ = 1000.0
+N_SAMPLES = 6000  # 6 s: longer than the 5 s pHHI minimum (io.checks.min_duration)
+
+
+def trial_frame(n: int = N_SAMPLES, rate_hz: float = RATE_HZ, seed: int = 0) -> pd.DataFrame:
+    """A valid 1 kHz pHHI trial in canonical columns (docs/data_formats.md), SI units."""
+    rng = np.random.default_rng(seed)
+    cols = required_columns("hhi")
+    data = {"time": np.arange(n) / rate_hz}
+    for col in cols[1:]:
+        scale = 5.0 if "_F" in col else 0.1 if "_T" in col else 0.01
+        data[col] = scale * rng.standard_normal(n)
+    return pd.DataFrame(data, columns=cols)
+
+
+def sidecar(scenario: str = "Sc1", rate_hz: float = RATE_HZ, **extra) -> dict:
+    """Sidecar of a recorded pHHI trial with the twin's sensor geometry; ``extra`` keys win."""
+    sensors = CONFIG["twin_hhi"]["sensors"]
+    return {
+        "study": "hhi",
+        "subject": "R01",
+        "trial": "T01",
+        "scenario": scenario,
+        "sample_rate_hz": rate_hz,
+        "camera_rate_hz": 25,
+        "beeps_s": [0.0, 5.0],
+        "units": {c: CANONICAL_UNITS[c] for c in required_columns("hhi")},
+        "sensors": {
+            k: {
+                "position_m": sensors[k]["position_m"],
+                "rotation_sensor_to_object": sensors[k]["rotation_sensor_to_object"],
+            }
+            for k in ("E", "S")
+        },
+        "source": "recorded",
+        **extra,
+    }
+
+
+def write_trial(
+    folder: Path, df: pd.DataFrame, fmt: str = "parquet", name: str = "T01", **meta
+) -> Path:
+    """Write ``<name>.<fmt>`` and its ``<name>.json`` sidecar (``meta`` -> :func:`sidecar`)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.{fmt}"
+    if fmt == "parquet":
+        df.to_parquet(path, index=False)
+    else:
+        df.to_csv(path, index=False)
+    (folder / f"{name}.json").write_text(json.dumps(sidecar(**meta)))
+    return path
+
+
+def hapsal(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "hapsal.cli", *args],
+        cwd=cwd, capture_output=True, text=True, timeout=120,
+    )
+
+
+def torque(raw: Path, out: Path, io_json: str = IO_JSON) -> subprocess.CompletedProcess:
+    return hapsal(
+        "torque", "--study", "hhi", "--params-json", io_json,
+        "--inputs", str(raw), "--outputs", str(out), cwd=raw.parent,
+    )
+
+
+def assert_one_line_error(proc: subprocess.CompletedProcess, *phrases: str) -> str:
+    """Non-zero exit, stderr is exactly one 'hapsal: error:' line holding every phrase."""
+    assert proc.returncode != 0, proc.stdout + proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1, f"expected one stderr line, got:\n{proc.stderr}"
+    line = lines[0]
+    assert line.startswith("hapsal: error:"), line
+    assert "Traceback" not in proc.stderr
+    assert "Fix:" in line, line
+    for phrase in phrases:
+        assert phrase in line, f"{phrase!r} not in {line!r}"
+    return line
+
+
+def assert_no_output(out: Path) -> None:
+    """Neither the table, its sidecar, its provenance nor an atomic-write temp file remain."""
+    assert not out.exists()
+    if out.parent.exists():
+        assert sorted(p.name for p in out.parent.iterdir()) == []
