@@ -180,13 +180,15 @@ def read_feature_trial(
     bad = ~np.isfinite(arr)
     if bad.any():
         r, c = map(int, np.argwhere(bad)[0])
-        raise input_error(path, f"column {names[c]}: row {r}", f"non-finite value {arr[r, c]!r}",
+        raise input_error(path, f"column {names[c]}: row {r}",
+                          f"non-finite value {float(arr[r, c])!r}",
                           "re-export the features (every metric is defined at every sample)")
     out_of = (arr < -RANGE_SLACK) | (arr > 1 + RANGE_SLACK)
     if out_of.any():
         r, c = map(int, np.argwhere(out_of)[0])
-        raise input_error(path, f"column {names[c]}: row {r}", f"value {arr[r, c]!r} outside "
-                          "[0, 1] (plane-based metrics are ratios of norms)",
+        raise input_error(path, f"column {names[c]}: row {r}",
+                          f"value {float(arr[r, c])!r} outside [0, 1] (plane-based metrics are "
+                          "ratios of norms)",
                           "check that these are the 30 plane-based metrics; " + _FIX_ORDER)
     # time
     if time_source == "sample_rate":
