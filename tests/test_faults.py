@@ -239,6 +239,26 @@ def test_duplicate_subject_id(tmp_path: Path) -> None:
     )
 
 
+# ------------------------------------------------------------------ case 9b: import specs
+def test_bad_import_spec_stops_the_dry_run(tmp_path: Path) -> None:
+    work = _copy_repo(tmp_path)
+    folder = work / "recorded" / "R01"
+    _write_trial(folder, _trial_frame(n=10))
+    _write_trial(folder, _trial_frame(n=10), name="T02")
+    (folder / "import.yaml").write_text("study: hhi\nunits: {E_Fx: lbf}\n")
+    _add_sheet_row(work, "R01\thhi\tmain\trecorded\t\trecorded/R01")
+    _dry_run_fails(work, "recorded/R01/import.yaml: units.E_Fx: 'lbf' is not one of",
+                   "Fix: correct `units.E_Fx`")
+
+
+def test_feature_level_subject_must_be_phhi(tmp_path: Path) -> None:
+    work = _copy_repo(tmp_path)
+    (work / "recorded/F01").mkdir(parents=True)
+    (work / "recorded/F01/T01.csv").write_text("x\n")
+    _add_sheet_row(work, "F01\thri\ttraining\tfeatures\t\trecorded/F01")
+    _dry_run_fails(work, "subject F01: source 'features' is for pHHI (Chapter 2) subjects only")
+
+
 # ------------------------------------------------------------------ case 10
 @pytest.mark.parametrize(
     ("override", "instance", "problem"),

@@ -544,8 +544,7 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
     if subject is not None and str(meta.get("subject", subject)) != subject:
         raise input_error(spath, "subject", f"sidecar says {meta['subject']!r}, the subject "
                           f"sheet row is {subject!r}", "fix the sidecar or the sheet")
-    meta.setdefault("subject", subject)
-    meta.setdefault("trial", path.stem)
+    meta.setdefault("trial", path.name.split(".")[0])
     fmt, orient_cols = _orientation_spec(meta, io_cfg, study, spath)
     df, orient_used = orientation_to_euler(df, fmt, orient_cols, path)
     column_map = _cfg_section(io_cfg, "column_map", study)
