@@ -1,10 +1,13 @@
 """Readers for raw trials (Parquet, CSV, MATLAB .mat) and their JSON sidecars.
 
-A recorded trial is read as is, its columns are renamed to the canonical names of
+A recorded trial is read as is, its orientation converted to the canonical Euler angles
+(:mod:`hapsal.io.orientation`), its columns renamed to the canonical names of
 docs/data_formats.md through ``io.column_map``, its values converted from the declared
 units (sidecar ``units``, else ``io.units.<study>``) to SI, and the result validated
-(:mod:`hapsal.io.validate`). pHHI: 1 kHz F/T of experimenter and subject (Sec. 2.1.1);
-pHRI: 125 Hz F/T of human and robot (Sec. 3.1.1).
+(:mod:`hapsal.io.validate`) and checked for plausibility (:mod:`hapsal.io.plausibility`).
+Per-subject settings come from the subject's ``import.yaml`` (:mod:`hapsal.io.importspec`).
+pHHI: 1 kHz F/T of experimenter and subject (Sec. 2.1.1); pHRI: 125 Hz F/T of human and
+robot (Sec. 3.1.1); recorded trials may have any rate from 100 Hz to 2 kHz.
 
 Accepted ``.mat`` layouts (MATLAB v4/v5/v7 files; v7.3/HDF5 is not supported):
 
