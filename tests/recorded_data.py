@@ -70,7 +70,7 @@ def write_trial(
         df.to_parquet(path, index=False)
     else:
         df.to_csv(path, index=False)
-    (folder / f"{name}.json").write_text(json.dumps(sidecar(**meta)))
+    (folder / f"{name}.json").write_text(json.dumps(sidecar(**{"trial": name, **meta})))
     return path
 
 

@@ -49,7 +49,7 @@ def make_sidecar(study: str = "hhi", units: dict | None = None) -> dict:
     return {
         "study": study,
         "subject": "s01",
-        "trial": "t01",
+        # no "trial": it is the file name (trial.parquet, struct.mat, ...)
         "scenario": "Sc4" if study == "hhi" else "TS1",
         "sample_rate_hz": RATE[study],
         "units": dict(units)
@@ -391,6 +391,12 @@ def test_sidecar_study_mismatch(tmp_path, io_cfg):
     path = write_trial(tmp_path, make_frame("hhi"))
     with pytest.raises(HapsalInputError, match="sidecar says 'hhi', pipeline expects 'hri'"):
         readers.load_trial(path, "hri", io_cfg)
+    # The file name is the trial id downstream (features, trial split): a sidecar naming
+    # another trial (a copied sidecar) is an error, not silently two trials of one name.
+    atomic.write_json({**make_sidecar("hhi"), "trial": "T01"}, path.with_suffix(".json"))
+    with pytest.raises(HapsalInputError, match=r"trial.json: trial: sidecar says 'T01', the "
+                       r"file is trial.parquet"):
+        readers.load_trial(path, "hhi", io_cfg)
 
 
 def test_column_map_errors():

@@ -547,7 +547,10 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
     if subject is not None and str(meta.get("subject", subject)) != subject:
         raise input_error(spath, "subject", f"sidecar says {meta['subject']!r}, the subject "
                           f"sheet row is {subject!r}", "fix the sidecar or the sheet")
-    meta.setdefault("trial", path.name.split(".")[0])
+    stem = path.name.split(".")[0]
+    if str(meta.get("trial", stem)) != stem:
+        raise input_error(spath, "trial", f"sidecar says {meta['trial']!r}, the file is "
+                          f"{path.name}", "name the file after its trial or fix the sidecar")
     fmt, orient_cols = _orientation_spec(meta, io_cfg, study, spath)
     df, orient_used = orientation_to_euler(df, fmt, orient_cols, path)
     column_map = _cfg_section(io_cfg, "column_map", study)
