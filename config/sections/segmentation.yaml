@@ -20,6 +20,22 @@ segmentation:
     gap_close_s: 0.2              # gaps shorter than this inside an episode are closed
     overlap_tolerance_s: 0.2      # matched episodes may overlap the previous one by this much (clipped)
   hri:
+    # events (default): split Table 3.1's expected sequence at the trial's logged events
+    # (hapsal.segmentation.hri, Sections 3.2.1.2-3.2.1.3); forces: the older force-threshold
+    # candidates + matching of hapsal.segmentation.auto (the keys below `events`), kept to
+    # report the before/after agreement.
+    method: events
+    events:
+      # Human reaction to the screen's new target (3.2.1.2): a visual choice reaction time.
+      # Hick-Hyman law RT = a + b log2(n + 1) with a = 0.20 s (simple visual RT, Kosinski
+      # 2008, "A literature review on reaction time") and b = 0.15 s/bit (Hick 1952), one
+      # choice (the target changed) -> 0.35 s. Not fitted to any ground truth.
+      reaction_s: 0.35
+      # Centred moving average of forces and motion before the parking-conflict change
+      # point; also the shortest WH or CP part it may cut. Same window as the force method
+      # (removes human force tremor and sensor noise, well below the ~1 s movement time).
+      smoothing_s: 0.2
+    # --- method: forces ---
     smoothing_s: 0.2
     wh_speed_threshold_m_s: 0.02  # WH: planar (x, y) speed above this, neither CD nor CP
     direction_min_speed_m_s: 0.05 # motion direction defined above this speed, carried through stops

@@ -155,8 +155,20 @@ def cmd_segment(args: argparse.Namespace) -> None:
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
     from hapsal.segmentation.auto import expected_sequence, load_annotation, segment_trial
+    from hapsal.segmentation.hri import hri_method
 
     cfg = _section(args, "segmentation")
+    raws: dict = {}
+    if args.study == "hri" and hri_method(cfg) == "events":
+        if not args.raw or len(args.raw) != len(args.inputs):
+            raise CliError(
+                f"--raw: {len(args.raw or [])} raw trial(s) for {len(args.inputs)} input(s); "
+                "the event-based pHRI segmentation reads each trial's sidecar events. Fix: "
+                "pass --raw with one raw trial per input, in the same order (or set "
+                "segmentation.hri.method: forces)."
+            )
+        raws = dict(zip(args.inputs, args.raw, strict=True))
+    done = []
     for torque_path, out_path in _pairs(args.inputs, args.outputs):
         meta = _read_json(Path(torque_path).with_suffix(".json"))
         try:
@@ -174,12 +186,30 @@ def cmd_segment(args: argparse.Namespace) -> None:
             seg = load_annotation(annotation)
             seg["method"] = "annotation"
             inputs = [torque_path, annotation]
+        elif args.study == "hri" and hri_method(cfg) == "events":
+            seg, inputs = _segment_hri_events(torque_path, raws.get(torque_path), cfg)
         else:
             table = pd.read_parquet(torque_path)
             seg = segment_trial(table, expected, cfg, study=args.study)
             inputs = [torque_path]
+        done.append((seg, out_path, inputs))
+    for seg, out_path, inputs in done:  # every trial segmented before anything is written
         write_csv(seg, out_path)
         write_provenance(out_path, inputs, cfg, "segment")
+
+
+def _segment_hri_events(torque_path: str, raw_path: str, cfg: dict):
+    """Event-based pHRI segmentation of one trial (hapsal.segmentation.hri)."""
+    import pandas as pd
+
+    from hapsal.segmentation.hri import describe_events, load_event_inputs, segment_trial_events
+
+    meta, spath, ctrl, used = load_event_inputs(raw_path)
+    seg = segment_trial_events(pd.read_parquet(torque_path), meta, cfg, ctrl, where=spath)
+    print(describe_events(str(meta.get("trial", Path(raw_path).stem)), seg.attrs["events"]))
+    if seg.attrs["missing"]:
+        print(f"  expected behaviour(s) not placed: {seg.attrs['missing']}")
+    return seg, [torque_path, *map(str, used)]
 
 
 def cmd_agreement(args: argparse.Namespace) -> None:
@@ -445,6 +475,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--inputs", nargs="+", required=True, help="torque tables")
     p.add_argument("--outputs", nargs="+", required=True)
     p.add_argument("--annotation-dir", default=None)
+    p.add_argument("--raw", nargs="+", default=None,
+                   help="pHRI: raw trials (with .json sidecars), one per input, for the events")
     p.set_defaults(func=cmd_segment)
 
     p = sub.add_parser("agreement", help="segmentation vs ground truth")

@@ -85,6 +85,12 @@ rule segment_hri:
         table=expand(
             "results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS
         ),
+        # event-based segmentation: the raw sidecars' events (ctrl_mode log as fallback)
+        raw=lambda w: [raw_trial("hri", w.subject, t) for t in HRI_TRAIN_TRIALS],
+        sidecar=lambda w: [
+            str(Path(raw_trial("hri", w.subject, t)).with_suffix(".json"))
+            for t in HRI_TRAIN_TRIALS
+        ],
     output:
         segments=expand(
             "results/hri/segments/{{subject}}/{trial}.csv", trial=HRI_TRAIN_TRIALS
@@ -106,7 +112,8 @@ rule segment_hri:
         ),
     shell:
         "hapsal segment --study hri --params-json {params.cfg:q} {params.annotations}"
-        " --inputs {input.table} --outputs {output.segments} > {log} 2>&1"
+        " --inputs {input.table} --raw {input.raw} --outputs {output.segments}"
+        " > {log} 2>&1"
 
 
 rule segmentation_agreement_hri:

@@ -38,11 +38,22 @@ properties:
       hri:
         type: object
         additionalProperties: false
-        required: [smoothing_s, wh_speed_threshold_m_s, direction_min_speed_m_s,
+        required: [method, events, smoothing_s, wh_speed_threshold_m_s, direction_min_speed_m_s,
                    cd_force_threshold_N, cp_force_threshold_N, cp_after_peak_fraction,
                    cp_window_before_stop_s,
                    stop_speed_m_s, min_duration_s, gap_close_s, overlap_tolerance_s]
         properties:
+          method:
+            enum: [events, forces]
+            description: "events: split Table 3.1's sequence at the logged events (hapsal.segmentation.hri); forces: force-threshold candidates (hapsal.segmentation.auto)."
+          events:
+            type: object
+            additionalProperties: false
+            required: [reaction_s, smoothing_s]
+            description: "Event-based pHRI segmentation (method: events)."
+            properties:
+              reaction_s: {$ref: "#/definitions/nonnegative", description: "Visual choice reaction time after the screen shows a new target (s)."}
+              smoothing_s: {$ref: "#/definitions/positive", description: "Moving-average window of forces and motion for the WH->CP change point; shortest WH/CP part (s)."}
           smoothing_s: {$ref: "#/definitions/positive"}
           wh_speed_threshold_m_s: {$ref: "#/definitions/positive", description: "WH: planar speed above (m/s)."}
           direction_min_speed_m_s: {$ref: "#/definitions/positive", description: "Motion direction defined above this speed (m/s)."}
