@@ -99,17 +99,58 @@ def test_determinism_same_seed_same_bytes():
 
 
 def test_training_truth_follows_table_3_1_intentions():
+    # Training runs the online flow (3.2.1.1 / Fig. 3.2): the robot follows (truth WH) until
+    # the human force direction settles, then pursues its Table 3.1 target for good.
     seq = {}
     for sc in ("TS1", "TS3", "TS6", "TS9", "TS11"):
         tr = hri.simulate_training_trial(CFG, SUBJ, sc, "T", "S07", seed=31)
         assert tr.meta["parked"]
         b = list(tr.truth.behaviour)
         seq[sc] = [x for i, x in enumerate(b) if i == 0 or b[i - 1] != x]
+        ev = tr.meta["events"]
+        (t_p,) = ev["robot_proactive_s"]              # exactly one hand-over, never back
+        assert ev["robot_follower_s"] == [] and 0.3 < t_p < 2.0
+        d = tr.data
+        k = int(round(t_p * CFG["sample_rate_hz"]))
+        assert (d.ctrl_mode.iloc[:k] == 0).all() and (d.ctrl_mode.iloc[k:] == 1).all()
+        robot = np.array(CFG["geometry"]["targets"][CFG["training"]["scenarios"][sc]["robot"]])
+        np.testing.assert_array_equal(d[["ctrl_target_x", "ctrl_target_y"]].iloc[k:].to_numpy(),
+                                      np.broadcast_to(robot, (len(d) - k, 2)))
+        assert tr.truth.t_start.iloc[0] == 0.0 and tr.truth.behaviour.iloc[0] == "WH"
+        assert tr.truth.t_end.iloc[0] >= t_p - 1e-9   # the follower phase is WH
     assert seq["TS1"] == ["WH"]
-    assert seq["TS3"] == ["CD"]
+    assert seq["TS3"] == ["WH", "CD"]
     assert seq["TS6"] == ["WH", "CP"]
     assert seq["TS9"] == ["WH", "CD"]
-    assert seq["TS11"] == ["CD", "WH", "CP"]
+    assert seq["TS11"] == ["WH", "CD", "WH", "CP"]
+
+
+def test_sidecar_events():
+    tr = hri.simulate_training_trial(CFG, SUBJ, "TS9", "T01", "S07", seed=41)
+    ev = tr.meta["events"]
+    assert set(ev) == {"start_s", "robot_proactive_s", "robot_follower_s", "target_switch_s",
+                       "target_reached_s", "parked_s"}
+    assert ev["start_s"] == 0.0 and tr.meta["parked"]
+    assert ev["robot_proactive_s"][0] < ev["target_switch_s"] < ev["target_reached_s"]
+    assert ev["parked_s"] == pytest.approx(ev["target_reached_s"] + CFG["park_wait_s"])
+    d = tr.data
+    dt = 1.0 / CFG["sample_rate_hz"]
+    assert ev["parked_s"] == pytest.approx(d.time.iloc[-1] + dt)
+    F = np.array(CFG["geometry"]["targets"]["F"])
+    dist = np.hypot(d.pos_x - F[0], d.pos_y - F[1]).to_numpy()
+    tol = CFG["geometry"]["target_tolerance_m"]
+    k = int(round(ev["target_reached_s"] / dt))
+    assert (dist[k:] < tol).all() and dist[k - 1] >= tol   # the stay that completed the wait
+    c1 = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C1", "V01", "S07", seed=42)
+    ev1 = c1.meta["events"]
+    assert ev1["robot_proactive_s"] == [] and ev1["target_switch_s"] is None
+    c2 = hri.simulate_validation_trial(CFG, SUBJ, "ES3", "C2", "V02", "S07", seed=43)
+    assert c2.meta["events"]["robot_proactive_s"] == [0.0]
+    capped = hri.simulate_validation_trial({**CFG, "max_duration_s": 1.0}, SUBJ, "ES1", "C1",
+                                           "V03", "S07", seed=42)
+    ev = capped.meta["events"]
+    assert not capped.meta["parked"] and ev["parked_s"] is None and ev["target_reached_s"] is None
+    assert len(capped.data) == CFG["sample_rate_hz"]
 
 
 def test_c3_with_scripted_classifiers():

@@ -1,0 +1,27 @@
+"""Digital twin of the pHRI co-manipulation experiments (Chapter 3), 125 Hz.
+
+Setup (3.1.1): a UR5-like arm rigidly holds one end of a 2.5 kg box through an F/T sensor
+(``R``); the human holds the other end through a handle with its own F/T sensor (``H``); the
+box only translates in the horizontal xy plane of the robot base frame.  Modules:
+
+* :mod:`~hapsal.twin.hri.plans` -- configuration access, training and validation plans;
+* :mod:`~hapsal.twin.hri.human` -- the simulated human partner;
+* :mod:`~hapsal.twin.hri.plant` -- robot motion controller, box (Newton-Euler) and sensors;
+* :mod:`~hapsal.twin.hri.loop` -- the closed loop with the robot controller
+  (:class:`hapsal.hri.controller.RobotController`), ground truth and logged events.
+"""
+
+from hapsal.twin.hri.human import draw_subject
+from hapsal.twin.hri.loop import (
+    CONDITIONS,
+    DATA_COLUMNS,
+    SimulatedHriTrial,
+    behaviour_segments,
+    simulate_training_trial,
+    simulate_validation_trial,
+)
+from hapsal.twin.hri.plans import training_plan, validation_plan
+
+__all__ = ["SimulatedHriTrial", "draw_subject", "training_plan", "validation_plan",
+           "simulate_training_trial", "simulate_validation_trial", "behaviour_segments",
+           "DATA_COLUMNS", "CONDITIONS"]
