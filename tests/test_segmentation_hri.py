@@ -350,7 +350,8 @@ def test_twin_trial_with_known_events(scenario):
     if ev.switch_s is not None:  # the event-marked boundary sits at switch + reaction
         assert seg["t_start"].iloc[got.index("WH", 1)] == pytest.approx(ev.switch_s + REACT)
     res = agreement(table["time"].to_numpy(), seg, truth, ["WH", "CD", "CP"])
-    # measured on the twin of commit 3605d5a: 0.97 frame accuracy for both (seed 2101)
+    # measured (seed 2101): 0.97 for both on the twin of 3605d5a; 1.00 (TS8) and 0.97 (TS11)
+    # on the twin of 3a47319 (follower lead-in, logged events)
     assert res["accuracy"] >= 0.85
     t_cp_truth = truth.loc[truth["behaviour"] == "CP", "t_start"].iloc[0]
     t_cp = seg.loc[seg["behaviour"] == "CP", "t_start"].iloc[0]
