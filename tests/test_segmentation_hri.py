@@ -284,6 +284,17 @@ def test_parked_and_reached_fall_back_to_the_recording():
     assert H.segment_trial_events(table, meta, CFG).attrs["events"].reached_s is None
 
 
+def test_never_proactive_and_time_cap():
+    # robot never turned proactive, trial ended by the time cap (parked_s null)
+    table, meta = _trial("TS11", 4.0, _still_then_move(), lambda t: 0 * t, _unit(START, "B"),
+                         events={"robot_proactive_s": [], "target_switch_s": 1.0,
+                                 "parked_s": None})
+    seg = H.segment_trial_events(table, meta, CFG)
+    assert _boundaries(seg) == [("WH", 0.0)] and seg["t_end"].iloc[0] == pytest.approx(4.0)
+    assert seg.attrs["missing"] == [(0, "CD"), (1, "WH"), (2, "CP")]
+    assert seg.attrs["events"].source["parked_s"] == "trial_end"
+
+
 def test_missing_conflict_is_reported_not_invented():
     # TS6 without any holding back: the expected CP cannot be found in the forces
     table, meta = _trial("TS6", 4.0, _still_then_move(), lambda t: 0.0 * t,
