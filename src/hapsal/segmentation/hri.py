@@ -79,8 +79,8 @@ _KEYS = ("reaction_s", "smoothing_s")
 @dataclass(frozen=True)
 class TrialEvents:
     """Resolved events of one trial (s since the start message) and where each came from:
-    ``source[field]`` is ``logged``, ``ctrl_mode``, ``position``, ``trial_end``, ``assumed``
-    or ``none`` (not available; only ``target_reached_s``)."""
+    ``source[field]`` is ``logged``, ``ctrl_mode``, ``position``, ``trial_start``,
+    ``trial_end``, ``assumed`` or ``none`` (no switch / reached time unknown)."""
 
     start_s: float
     proactive_s: tuple[float, ...]
@@ -210,10 +210,7 @@ def resolve_events(meta: dict, time: np.ndarray, pos_xy: np.ndarray | None = Non
                               f"[{t_first:g}, {t_last:g}] s",
                               "log event times in s since the start message, within the trial")
 
-    def _get(name: str):
-        return ev.get(name) if name in ev else None
-
-    start = _get("start_s")
+    start = ev.get("start_s")
     if start is None:
         start, src["start_s"] = t_first, "trial_start"
     else:
@@ -221,7 +218,7 @@ def resolve_events(meta: dict, time: np.ndarray, pos_xy: np.ndarray | None = Non
                                         "time in s"), "logged"
     _in_range("start_s", start)
 
-    pro, fol = _get("robot_proactive_s"), _get("robot_follower_s")
+    pro, fol = ev.get("robot_proactive_s"), ev.get("robot_follower_s")
     log_pro = log_fol = None
     if (pro is None or fol is None) and ctrl_mode is not None:
         log_pro, log_fol = mode_switches(*ctrl_mode)
@@ -241,7 +238,7 @@ def resolve_events(meta: dict, time: np.ndarray, pos_xy: np.ndarray | None = Non
         for t in ts:
             _in_range(name, t)
 
-    parked = _get("parked_s")
+    parked = ev.get("parked_s")
     if parked is None:
         parked, src["parked_s"] = t_last, "trial_end"
     else:
@@ -258,7 +255,7 @@ def resolve_events(meta: dict, time: np.ndarray, pos_xy: np.ndarray | None = Non
     switching = scenario in TABLE_3_1 and TABLE_3_1[scenario][1] != TABLE_3_1[scenario][2]
     if scenario not in TABLE_3_1 and human is not None:
         switching = human[0] != human[-1]
-    switch = _get("target_switch_s")
+    switch = ev.get("target_switch_s")
     if switch is not None:
         switch = _number(switch, where, "target_switch_s", "log the time the screen showed "
                          "the new target, or null")
@@ -279,7 +276,7 @@ def resolve_events(meta: dict, time: np.ndarray, pos_xy: np.ndarray | None = Non
     else:
         src["target_switch_s"] = "none"
 
-    reached = _get("target_reached_s")
+    reached = ev.get("target_reached_s")
     if reached is not None:
         reached = _number(reached, where, "target_reached_s", "log the time the object "
                           "reached the final target, or null")
