@@ -2,7 +2,8 @@
 
 Run from the repository root::
 
-    .venv/bin/python benchmarks/run.py [--quick] [--scaling] [--json benchmarks/last_run.json]
+    .venv/bin/python benchmarks/run.py [--quick] [--scaling] [--noop DIR]
+        [--plan 12 24 100 --jobs 2 50] [--skip-basic] [--json benchmarks/last_run.json]
 
 Sections (see benchmarks/README.md for what each number means):
 
@@ -18,6 +19,13 @@ Sections (see benchmarks/README.md for what each number means):
 4. ``--scaling``: measured per-subject cost of the per-subject pHHI stages (twin, torque,
    segmentation, features) projected to 6/12/24 subjects, and measured random-forest fit
    times for leave-one-subject-out (L1O) training sets of 6/12/24 subjects.
+5. ``--noop DIR``: a no-op rerun of the finished run in DIR (``snakemake -n`` and
+   ``snakemake --cores 2``), split into interpreter start, Snakemake imports, workflow
+   parse and DAG/metadata checks; ``snakemake -n`` after editing one subject's sheet row.
+6. ``--plan N [N ...] [--jobs J ...]``: cluster time of the default analyses for N pHHI
+   subjects at J parallel jobs, from the finished run's per-job times and the DAG of
+   ``snakemake --dag``, with the per-job fixed costs (``hapsal train-eval`` start, Snakemake
+   start-up) measured and the scheduler latency a parameter (``--latency``).
 
 Every timing is best-of-N (throughput) or a per-call distribution (latency) with
 ``time.perf_counter``; every random draw comes from ``numpy.random.default_rng(seed)``.
@@ -53,6 +61,10 @@ from hapsal.features.metrics import (  # noqa: E402
 )
 from hapsal.features.sets import feature_set  # noqa: E402
 from hapsal.torque.summation import torque_table  # noqa: E402
+
+if str(ROOT / "benchmarks") not in sys.path:  # workflow_bench.py sits next to this file
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+import workflow_bench as wb  # noqa: E402
 
 #: throughput target of section 1: metrics samples/s >= this share of the baseline's
 FEATURE_RATIO_TARGET = 0.30
@@ -800,6 +812,22 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     p.add_argument("--l1o-trees", type=int, default=None,
                    help="section 4b trees actually fitted (default 100; --quick 10, scaled)")
     p.add_argument("--seed", type=int, default=20210601)
+    p.add_argument("--skip-basic", action="store_true",
+                   help="skip sections 1-3 (run only the sections asked for)")
+    p.add_argument("--noop", type=Path, default=None, metavar="DIR",
+                   help="section 5: time a no-op rerun of the finished run in DIR")
+    p.add_argument("--repeat", type=int, default=3,
+                   help="sections 5/6: timed runs per command, best kept (default 3)")
+    p.add_argument("--plan", type=int, nargs="+", default=None, metavar="N",
+                   help="section 6: cluster time for N pHHI subjects (e.g. 12 24 100)")
+    p.add_argument("--jobs", type=int, nargs="+", default=[2, 50], metavar="J",
+                   help="section 6: parallel jobs (default 2 50)")
+    p.add_argument("--latency", type=float, default=10.0, metavar="S",
+                   help="section 6: scheduler latency per SLURM job in s (default 10, the "
+                        "order measured on the test cluster, README 'Running on a cluster')")
+    p.add_argument("--run-dir", type=Path, default=None, metavar="DIR",
+                   help="section 6: finished run whose per-job times are used (its "
+                        ".snakemake/metadata; default: the parent of --results)")
     return p.parse_args(argv)
 
 
@@ -822,26 +850,8 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
           f"{report['cpus']} CPUs -- timings on a busy machine are pessimistic")
     t_start = time.perf_counter()
 
-    _header("1. Feature extraction throughput (40 metrics, Section 2.3 / 2.4.1)")
-    table, source = load_torque_table(n_samples, args.results / "hhi" / "torque", args.seed)
-    feat = bench_features(table, ("E", "S"), repeat=3 if q else 7)
-    feat["source"] = source
-    print_features(feat, source)
-    report["features"] = feat
-    del table
-
-    _header("2. Online classification step latency (125 Hz loop, Section 3.2.2.1.1)")
-    onl = bench_online(args.results / "hri" / "dataset.parquet", args.results / "hri" / "torque",
-                       n_fast=2000 if q else 5000, n_sklearn=100 if q else 300,
-                       max_train=train_rows or None, n_estimators=100, seed=args.seed)
-    print_online(onl)
-    report["online"] = onl
-
-    _header("3. Per-stage wall time and peak memory (Snakemake benchmark files)")
-    bench_dir = args.results / "benchmarks"
-    stages = summarise_stages(read_stage_benchmarks(bench_dir))
-    print_stages(stages, bench_dir)
-    report["stages"] = stages
+    if not args.skip_basic:
+        report.update(run_basic_sections(args, n_samples, train_rows))
 
     if args.scaling:
         _header("4. Scaling with the number of subjects (6, 12, 24)")
@@ -849,58 +859,41 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         n_subj = max(2, args.scaling_subjects)
         seeds = [(f"B{i + 1:02d}", 9001 + i) for i in range(n_subj)]
         st, feats = bench_subject_stages(cfg, seeds, n_trials=4 if q else None)
-        rate = cfg["classification"]["hhi"].get("rate_hz")
-        pool, per, psrc = l1o_pool(args.results / "hhi" / "dataset.parquet", feats,
-                                   float(cfg["hhi"]["sample_rate_hz"]), rate, seed=args.seed)
         trees = args.l1o_trees or (10 if q else 100)
-        l1o = bench_l1o(pool, per, n_estimators=trees,
-                        rf_params=cfg["classification"]["models"]["rf"],
-                        seed=int(cfg["classification"]["seed"]))
-        l1o["pool"] = psrc
-        print_scaling(st, l1o, psrc)
+        l1o = run_l1o(args, cfg, feats, trees)
+        print_scaling(st, l1o, l1o["pool"])
         report["scaling"] = {"stages": st, "l1o": l1o}
+
+    if args.noop is not None:
+        _header(f"5. No-op rerun of a finished run ({args.noop})")
+        noop = wb.bench_noop(args.noop, repeat=args.repeat)
+        wb.print_noop(noop)
+        report["noop"] = noop
+
+    if args.plan:
+        _header("6. Cluster time for N subjects at J parallel jobs (a projection)")
+        overhead = wb.bench_job_overhead(synthetic_wpb_dataset, repeat=args.repeat)
+        print("per-job fixed costs (best of "
+              f"{args.repeat}; load {_loadavg()}):")
+        wb.print_job_overhead(overhead)
+        if "scaling" in report:
+            l1o = report["scaling"]["l1o"]
+        else:  # the fit exponent only: fewer trees, scaled (section 4b)
+            cfg = load_config(args.config)
+            l1o = run_l1o(args, cfg, None, args.l1o_trees or 20)
+        b = wb.fit_exponent_from_l1o(l1o)
+        run_dir = args.run_dir or args.results.resolve().parent
+        plan = wb.bench_plan(args.plan, args.jobs, run_dir, fit_exponent=b,
+                             latency_s=args.latency,
+                             snakemake_start_s=overhead["snakemake_start"]["s"])
+        plan["job_overhead"] = overhead
+        wb.print_plan(plan)
+        report["plan"] = plan
 
     report["elapsed_s"] = time.perf_counter() - t_start
     report["load_average_end"] = _loadavg()
     _header("Summary")
-    summary = {
-        "feature_throughput_M_samples_per_s": feat["metrics_samples_per_s"] / 1e6,
-        "feature_ratio_vs_memory_baseline": feat["ratio"],
-        "feature_ratio_ok": feat["meets_target"],
-        "online_fast_p50_ms": onl["fast"]["total"]["p50_ms"],
-        "online_fast_p99_ms": onl["fast"]["total"]["p99_ms"],
-        "online_sklearn_p50_ms": onl["sklearn"]["total"]["p50_ms"],
-        "online_sklearn_p99_ms": onl["sklearn"]["total"]["p99_ms"],
-        "online_p99_ok": onl["meets_target"],
-        "fast_equals_sklearn_on_test_set": onl["test_equal"],
-        "slowest_stages": stages["slowest"],
-        "jobs_over_rss_limit": len(stages["flagged"]),
-    }
-    if "scaling" in report:
-        sc = report["scaling"]
-        summary["per_subject_s"] = sc["stages"]["mean_s_per_subject"]["total"]
-        summary["projected_total_s"] = sc["stages"]["projected_total_s"]
-        summary["l1o_total_s"] = {str(r["subjects"]): r["total_l1o_s"]
-                                  for r in sc["l1o"]["sizes"]}
-    report["summary"] = summary
-    print(f"  features: {summary['feature_throughput_M_samples_per_s']:.2f} M samples/s = "
-          f"{feat['ratio']:.1%} of the memory-bound baseline "
-          f"(target >= {FEATURE_RATIO_TARGET:.0%}: {'OK' if feat['meets_target'] else 'MISSED'})")
-    print(f"  online step: FastForest p50 {summary['online_fast_p50_ms']:.3f} ms, p99 "
-          f"{summary['online_fast_p99_ms']:.3f} ms (target <= {ONLINE_P99_TARGET_MS} ms: "
-          f"{'OK' if onl['meets_target'] else 'MISSED'}); sklearn p50 "
-          f"{summary['online_sklearn_p50_ms']:.3f} ms, p99 {summary['online_sklearn_p99_ms']:.3f}"
-          f" ms; predictions equal on the test set: {onl['test_equal']}")
-    if stages["rules"]:
-        print(f"  stages: slowest {', '.join(stages['slowest'])}; "
-              f"{len(stages['flagged'])} job(s) above {RSS_LIMIT_MB:.0f} MB")
-    else:
-        print("  stages: no Snakemake benchmark files yet")
-    if "scaling" in report:
-        proj = ", ".join(f"{n}: {v / 60:.1f} min" for n, v in summary["projected_total_s"].items())
-        l1o_s = ", ".join(f"{n}: {v / 60:.1f} min" for n, v in summary["l1o_total_s"].items())
-        print(f"  per-subject stages {summary['per_subject_s']:.1f} s/subject -> projected "
-              f"{proj}; L1O total (measured fit x folds) {l1o_s}")
+    report["summary"] = print_summary(report)
     print(f"  benchmark wall time {report['elapsed_s']:.1f} s; load average "
           f"{report['load_average_start']} -> {report['load_average_end']}")
     if args.json is not None:
@@ -909,6 +902,112 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
                              + "\n", encoding="utf-8")
         print(f"  wrote {args.json}")
     return report
+
+
+def run_basic_sections(args: argparse.Namespace, n_samples: int, train_rows: int
+                       ) -> dict[str, Any]:
+    """Sections 1-3 (features, online step, per-stage benchmark files)."""
+    q = args.quick
+    _header("1. Feature extraction throughput (40 metrics, Section 2.3 / 2.4.1)")
+    table, source = load_torque_table(n_samples, args.results / "hhi" / "torque", args.seed)
+    feat = bench_features(table, ("E", "S"), repeat=3 if q else 7)
+    feat["source"] = source
+    print_features(feat, source)
+    del table
+
+    _header("2. Online classification step latency (125 Hz loop, Section 3.2.2.1.1)")
+    onl = bench_online(args.results / "hri" / "dataset.parquet", args.results / "hri" / "torque",
+                       n_fast=2000 if q else 5000, n_sklearn=100 if q else 300,
+                       max_train=train_rows or None, n_estimators=100, seed=args.seed)
+    print_online(onl)
+
+    _header("3. Per-stage wall time and peak memory (Snakemake benchmark files)")
+    bench_dir = args.results / "benchmarks"
+    stages = summarise_stages(read_stage_benchmarks(bench_dir))
+    print_stages(stages, bench_dir)
+    return {"features": feat, "online": onl, "stages": stages}
+
+
+def run_l1o(args: argparse.Namespace, cfg: dict, feats: pd.DataFrame | None,
+            trees: int) -> dict[str, Any]:
+    """Section 4b on the pool of ``results/hhi/dataset.parquet`` (or ``feats``)."""
+    rate = cfg["classification"]["hhi"].get("rate_hz")
+    pool, per, psrc = l1o_pool(args.results / "hhi" / "dataset.parquet", feats,
+                               float(cfg["hhi"]["sample_rate_hz"]), rate, seed=args.seed)
+    l1o = bench_l1o(pool, per, n_estimators=trees,
+                    rf_params=cfg["classification"]["models"]["rf"],
+                    seed=int(cfg["classification"]["seed"]))
+    l1o["pool"] = psrc
+    r0, r1 = l1o["sizes"][0], l1o["sizes"][-1]
+    l1o["growth_exponent"] = (math.log(r1["total_vs_first"]) / math.log(r1["subjects_vs_first"])
+                              if r1["subjects"] != r0["subjects"] else float("nan"))
+    return l1o
+
+
+def print_summary(report: dict[str, Any]) -> dict[str, Any]:
+    """Print the summary lines of every section that ran; return them as a dict."""
+    summary: dict[str, Any] = {}
+    if "features" in report:
+        feat, onl, stages = report["features"], report["online"], report["stages"]
+        summary.update({
+            "feature_throughput_M_samples_per_s": feat["metrics_samples_per_s"] / 1e6,
+            "feature_ratio_vs_memory_baseline": feat["ratio"],
+            "feature_ratio_ok": feat["meets_target"],
+            "online_fast_p50_ms": onl["fast"]["total"]["p50_ms"],
+            "online_fast_p99_ms": onl["fast"]["total"]["p99_ms"],
+            "online_sklearn_p50_ms": onl["sklearn"]["total"]["p50_ms"],
+            "online_sklearn_p99_ms": onl["sklearn"]["total"]["p99_ms"],
+            "online_p99_ok": onl["meets_target"],
+            "fast_equals_sklearn_on_test_set": onl["test_equal"],
+            "slowest_stages": stages["slowest"],
+            "jobs_over_rss_limit": len(stages["flagged"]),
+        })
+        print(f"  features: {summary['feature_throughput_M_samples_per_s']:.2f} M samples/s = "
+              f"{feat['ratio']:.1%} of the memory-bound baseline (target >= "
+              f"{FEATURE_RATIO_TARGET:.0%}: {'OK' if feat['meets_target'] else 'MISSED'})")
+        print(f"  online step: FastForest p50 {summary['online_fast_p50_ms']:.3f} ms, p99 "
+              f"{summary['online_fast_p99_ms']:.3f} ms (target <= {ONLINE_P99_TARGET_MS} ms: "
+              f"{'OK' if onl['meets_target'] else 'MISSED'}); sklearn p50 "
+              f"{summary['online_sklearn_p50_ms']:.3f} ms, p99 "
+              f"{summary['online_sklearn_p99_ms']:.3f} ms; predictions equal on the test set: "
+              f"{onl['test_equal']}")
+        if stages["rules"]:
+            print(f"  stages: slowest {', '.join(stages['slowest'])}; "
+                  f"{len(stages['flagged'])} job(s) above {RSS_LIMIT_MB:.0f} MB")
+        else:
+            print("  stages: no Snakemake benchmark files yet")
+    if "scaling" in report:
+        sc = report["scaling"]
+        summary["per_subject_s"] = sc["stages"]["mean_s_per_subject"]["total"]
+        summary["projected_total_s"] = sc["stages"]["projected_total_s"]
+        summary["l1o_total_s"] = {str(r["subjects"]): r["total_l1o_s"]
+                                  for r in sc["l1o"]["sizes"]}
+        summary["l1o_growth_exponent"] = sc["l1o"]["growth_exponent"]
+        proj = ", ".join(f"{n}: {v / 60:.1f} min" for n, v in summary["projected_total_s"].items())
+        l1o_s = ", ".join(f"{n}: {v / 60:.1f} min" for n, v in summary["l1o_total_s"].items())
+        print(f"  per-subject stages {summary['per_subject_s']:.1f} s/subject -> projected "
+              f"{proj}; L1O total (measured fit x folds) {l1o_s}; L1O total ~ "
+              f"N^{summary['l1o_growth_exponent']:.2f}")
+    if "noop" in report:
+        nr, dr = report["noop"]["noop_run"], report["noop"]["dry_run"]
+        summary["noop_dry_run_s"] = dr["s"]
+        summary["noop_run_s"] = None if nr is None else nr["s"]
+        summary["noop_run_cpu_s"] = None if nr is None else nr["cpu_time"]
+        ed = report["noop"].get("dry_run_after_edit")
+        noop_txt = ("not a no-op (jobs to run)" if nr is None
+                    else f"{nr['s']:.2f} s wall / {nr['cpu_time']:.2f} CPU s")
+        print(f"  no-op rerun: {noop_txt}; snakemake -n {dr['s']:.2f} s"
+              + (f", after editing one sheet row {ed['s']:.2f} s ({ed['jobs']} jobs)"
+                 if ed else "") + f"; load {report['noop']['load_average_end']}")
+    if "plan" in report:
+        summary["plan_makespan_min"] = {
+            f"N={r['subjects']},J={r['slots']}": {"local": r["local"]["makespan_s"] / 60,
+                                                  "slurm": r["slurm"]["makespan_s"] / 60}
+            for r in report["plan"]["rows"]}
+        txt = "; ".join(f"{k}: {v['local']:.0f} / {v['slurm']:.0f}"
+                        for k, v in summary["plan_makespan_min"].items())
+        print(f"  plan (min, local / SLURM): {txt}")
+    return summary
 
 
 def _loadavg() -> list[float] | None:
