@@ -739,11 +739,13 @@ def bench_l1o(
         dup = np.arange(n_rows) >= len(X_pool)
         X[dup] = np.clip(X[dup] + rng.normal(0.0, 1e-4, (int(dup.sum()), X.shape[1])), 0, 1)
         model = make_classifier("rf", params, seed)
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         model.fit(X, y_pool[idx])
         fit = (time.perf_counter() - t0) * full_trees / n_estimators
+        # CPU time of this process (all its threads): robust to other load at n_jobs=1
+        fit_cpu = (time.process_time() - c0) * full_trees / n_estimators
         rows.append({"subjects": int(n_subj), "folds": int(n_subj), "train_rows": n_rows,
-                     "resampled_rows": int(dup.sum()), "fit_s": fit,
+                     "resampled_rows": int(dup.sum()), "fit_s": fit, "fit_cpu_s": fit_cpu,
                      "total_l1o_s": fit * n_subj})
     base = rows[0]
     for r in rows:
@@ -777,17 +779,21 @@ def print_scaling(stages: dict[str, Any], l1o: dict[str, Any], pool_source: str)
     if l1o["scaled_from_trees"]:
         print(f"  fitted {l1o['n_estimators_fitted']} trees, times scaled to {l1o['trees']}")
     print(f"  {'subjects':>8s} {'folds':>6s} {'train rows':>11s} {'resampled':>10s} "
-          f"{'fit s/fold':>11s} {'L1O total s':>12s} {'x first':>8s}")
+          f"{'fit s/fold':>11s} {'fit CPU s':>10s} {'L1O total s':>12s} {'x first':>8s}")
     for r in l1o["sizes"]:
         print(f"  {r['subjects']:>8d} {r['folds']:>6d} {r['train_rows']:>11d} "
-              f"{r['resampled_rows']:>10d} {r['fit_s']:>11.2f} {r['total_l1o_s']:>12.1f} "
-              f"{r['total_vs_first']:>8.1f}")
+              f"{r['resampled_rows']:>10d} {r['fit_s']:>11.2f} {r['fit_cpu_s']:>10.2f} "
+              f"{r['total_l1o_s']:>12.1f} {r['total_vs_first']:>8.1f}")
     r0, r1 = l1o["sizes"][0], l1o["sizes"][-1]
     if r1["subjects"] != r0["subjects"]:
         k = math.log(r1["total_vs_first"]) / math.log(r1["subjects_vs_first"])
+        k_cpu = (math.log(r1["subjects"] * r1["fit_cpu_s"] / (r0["subjects"] * r0["fit_cpu_s"]))
+                 / math.log(r1["subjects_vs_first"]))
         print(f"  measured growth: L1O total ~ N^{k:.2f} between {r0['subjects']} and "
-              f"{r1['subjects']} subjects (folds ~ N; the fit time grows with the training rows)")
+              f"{r1['subjects']} subjects (N^{k_cpu:.2f} in CPU time; folds ~ N; the fit time "
+              "grows with the training rows)")
         l1o["growth_exponent"] = k
+        l1o["growth_exponent_cpu"] = k_cpu
 
 
 # ================================================================ main
@@ -983,6 +989,7 @@ def print_summary(report: dict[str, Any]) -> dict[str, Any]:
         summary["l1o_total_s"] = {str(r["subjects"]): r["total_l1o_s"]
                                   for r in sc["l1o"]["sizes"]}
         summary["l1o_growth_exponent"] = sc["l1o"]["growth_exponent"]
+        summary["l1o_growth_exponent_cpu"] = sc["l1o"].get("growth_exponent_cpu")
         proj = ", ".join(f"{n}: {v / 60:.1f} min" for n, v in summary["projected_total_s"].items())
         l1o_s = ", ".join(f"{n}: {v / 60:.1f} min" for n, v in summary["l1o_total_s"].items())
         print(f"  per-subject stages {summary['per_subject_s']:.1f} s/subject -> projected "

@@ -131,9 +131,9 @@ def profile_block(res: pd.DataFrame, snakemake: dict[str, float], source: str) -
     """The ``set-resources:`` YAML block (between the BEGIN/END markers)."""
     lines = [BEGIN,
              f"# Measured on {source}: per rule the largest job's wall time (as the run",
-             "# recorded it) and peak RSS (Snakemake benchmark files, or the job re-executed)",
-             f"# (snakemake start-up {snakemake['s']:.1f} s, {snakemake['max_rss']:.0f} MB, "
-             "counted twice per SLURM job);",
+             "# recorded it) and peak RSS (Snakemake benchmark file, or the job re-executed);",
+             f"# one Snakemake start-up {snakemake['s']:.1f} s, {snakemake['max_rss']:.0f} MB "
+             "(a SLURM job runs two).",
              f"# mem_mb = ceil100({MEM_MARGIN:g} x RSS + 2 x start-up RSS), runtime = ceil("
              f"{TIME_MARGIN:g} x (s + 2 x start-up s) / 60) min,",
              f"# floors {MEM_FLOOR_MB} MB / {TIME_FLOOR_MIN} min, both x attempt (the retry "

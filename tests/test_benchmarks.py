@@ -174,6 +174,7 @@ def test_bench_l1o_tiny():
     assert res["scaled_from_trees"] is True and res["trees"] == 100
     for r in rows:
         assert r["total_l1o_s"] == pytest.approx(r["fit_s"] * r["subjects"])
+        assert r["fit_cpu_s"] > 0
     assert rows[0]["total_vs_first"] == pytest.approx(1.0)
     big = run.bench_l1o(pool, rows_per_subject=300.0, sizes=(3,), n_estimators=1, seed=0)
     assert big["sizes"][0]["resampled_rows"] == 600 - 400
