@@ -18,16 +18,15 @@ from hapsal.features.sets import feature_set
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _load_run():
-    spec = importlib.util.spec_from_file_location("hapsal_benchmarks_run",
-                                                  ROOT / "benchmarks" / "run.py")
+def _load(name: str, script: str):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / script)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[spec.name] = mod
     spec.loader.exec_module(mod)
     return mod
 
 
-run = _load_run()
+run = _load("hapsal_benchmarks_run", "run.py")
 
 
 def test_best_of_and_latency_stats():
@@ -231,16 +230,7 @@ def _tiny_online(dataset, torque_dir, **kw):
 wb = sys.modules["workflow_bench"]  # imported by run.py from benchmarks/
 
 
-def _load_resources():
-    spec = importlib.util.spec_from_file_location("hapsal_slurm_resources",
-                                                  ROOT / "benchmarks" / "slurm_resources.py")
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = mod
-    spec.loader.exec_module(mod)
-    return mod
-
-
-res_mod = _load_resources()
+res_mod = _load("hapsal_slurm_resources", "slurm_resources.py")
 
 DOT = """digraph snakemake_dag {
     graph[bgcolor=white, margin=0];

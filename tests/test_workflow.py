@@ -129,3 +129,20 @@ def test_slurm_profile_dry_runs(tmp_path) -> None:
     shutil.copytree(ROOT / "profiles", work / "profiles")
     proc = _snakemake(work, "--profile", "profiles/slurm", "-n")
     assert "simulate_hhi" in proc.stdout
+
+
+def test_noop_benchmark_on_the_tiny_run(tiny_run: Path) -> None:
+    """benchmarks/ section 5 on a finished run: nothing to do, the edited row reruns jobs."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import workflow_bench
+
+    sheet = (tiny_run / "config/test/subjects.tsv").read_text()
+    res = workflow_bench.bench_noop(tiny_run, repeat=1,
+                                    snakemake_args=["--configfile", TEST_CONFIG],
+                                    sheet="config/test/subjects.tsv")
+    assert res["dry_run_jobs"] == 0 and res["noop_run"] is not None
+    assert res["edited_subject"] == "S02"
+    assert res["dry_run_after_edit"]["jobs"] > 0  # S02's chain and everything downstream
+    assert res["metadata"]["files"] > 0
+    assert (tiny_run / "config/test/subjects.tsv").read_text() == sheet  # edited a copy
+    assert _dry_run_jobs(tiny_run) == {}  # the run itself is still complete

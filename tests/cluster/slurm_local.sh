@@ -16,6 +16,8 @@
 #    their PID files, removes /etc/slurm/slurm.conf; nothing is left running.
 #
 # Usage (as root, from anywhere):  tests/cluster/slurm_local.sh
+# Do not edit the checkout while it runs: provenance records `git describe --dirty` of the
+# package, so a file changed between the two runs' jobs makes their bytes differ.
 # Environment:
 #   HAPSAL_PYTHON           interpreter with the locked environment (default: .venv/bin/python)
 #   HAPSAL_CLUSTER_TIMEOUT  seconds per snakemake run before it is killed (default 1800, a
@@ -216,17 +218,19 @@ fi
 # ---------------------------------------------------------------- 4. checks
 n_sub=$(grep -c "has been submitted with SLURM jobid" "$WORK/cluster.log" || true)
 [ "$n_sub" -gt 0 ] || die "no job was submitted to SLURM (see $WORK/cluster.log)"
-states=$(squeue -h --states=all -o %T | sort | uniq -c | tr -s ' ' | tr '\n' ';')
+# squeue lists the jobs that ended in the last MinJobAge seconds: all must be COMPLETED
+# (a failed first attempt that the retry mended counts as a failure too).
+states=$(squeue -h --states=all -o %T | sort | uniq -c | awk '{printf "%s %s; ", $1, $2}')
 bad=$(squeue -h --states=all -o %T | grep -vc '^COMPLETED$' || true)
 [ "$bad" -eq 0 ] || die "SLURM jobs not COMPLETED: $states"
-log "SLURM ran $n_sub jobs ($states)"
+log "SLURM ran $n_sub jobs (still listed by squeue: ${states%; })"
 
 for r in local cluster; do
   [ -s "$WORK/$r/results/MANIFEST.tsv" ] || die "$r run wrote no results/MANIFEST.tsv"
   tail -n +2 "$WORK/$r/results/MANIFEST.tsv" | cut -f1 | sort > "$WORK/$r.paths"
 done
 if ! cmp -s "$WORK/local.paths" "$WORK/cluster.paths"; then
-  diff "$WORK/local.paths" "$WORK/cluster.paths" | head -n 20
+  diff "$WORK/local.paths" "$WORK/cluster.paths" | head -n 20 || true
   die "the manifests list different files"
 fi
 n_files=$(wc -l < "$WORK/local.paths")
@@ -234,8 +238,10 @@ for r in local cluster; do  # a missing file shows up as a difference below
   (cd "$WORK/$r" && xargs -d '\n' sha256sum -- < "$WORK/local.paths" > "$WORK/$r.sha256" 2>/dev/null || true)
 done
 if ! cmp -s "$WORK/local.sha256" "$WORK/cluster.sha256"; then
-  diff "$WORK/local.sha256" "$WORK/cluster.sha256" | grep '^>' | cut -c67- | head -n 20
-  die "$(diff "$WORK/local.sha256" "$WORK/cluster.sha256" | grep -c '^>') of $n_files files differ between the SLURM and the local run"
+  n_diff=$(diff "$WORK/local.sha256" "$WORK/cluster.sha256" | grep -c '^>' || true)
+  echo "differing files (at most 20):"
+  diff "$WORK/local.sha256" "$WORK/cluster.sha256" | grep '^>' | cut -c67- | head -n 20 || true
+  die "$n_diff of $n_files files differ between the SLURM and the local run"
 fi
 cmp -s "$WORK/local/results/MANIFEST.tsv" "$WORK/cluster/results/MANIFEST.tsv" \
   || die "MANIFEST.tsv differs between the SLURM and the local run"
