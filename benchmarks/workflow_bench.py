@@ -305,7 +305,9 @@ def bench_job_overhead(make_dataset: Callable[..., pd.DataFrame], repeat: int = 
     with tempfile.TemporaryDirectory(prefix="hapsal-overhead-") as tmp:
         tmp = Path(tmp)
         df = make_dataset(rows, 0, ("E", "S"))
-        df["trial"] = [test[0] if i % 4 == 0 else "T01" for i in range(rows)]
+        # every configured test trial present, the rest of the rows one training trial
+        trials = [*test, "train"]
+        df["trial"] = [trials[i % len(trials)] for i in range(rows)]
         df["label"] = df["label"].map({"WH": "HT", "CD": "CT", "CP": "HR"})
         df.insert(2, "time", [i / 50 for i in range(rows)])
         df.to_parquet(tmp / "dataset.parquet")

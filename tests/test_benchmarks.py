@@ -432,6 +432,8 @@ def test_slurm_profiles_name_real_rules_only():
     main = yaml.safe_load((ROOT / "profiles" / "slurm" / "config.yaml").read_text())
     rules = _workflow_rules()
     assert set(main["groups"]) <= rules
+    # the manifest reads the metadata of the jobs it lists, written after a group job ends
+    assert "manifest" not in main["groups"]
     assert set(main["set-resources"]) <= rules
     for name, res in main["set-resources"].items():
         assert set(res) == {"mem_mb", "runtime"}, name
@@ -467,3 +469,13 @@ def test_bench_plan_on_fabricated_run(tmp_path):
     assert fifty["local"]["makespan_s"] <= two["local"]["makespan_s"]
     # every cluster job pays the overhead once
     assert two["slurm"]["work_s"] == pytest.approx(two["jobs"] + 12.0 * two["cluster_jobs"])
+
+
+def test_job_overhead_runs_a_real_train_eval():
+    res = wb.bench_job_overhead(run.synthetic_wpb_dataset, repeat=1, rows=60)
+    assert set(res) == {"train_eval", "cli_help", "python_start", "snakemake_start", "rows"}
+    for key in ("train_eval", "cli_help", "python_start", "snakemake_start"):
+        assert res[key]["s"] > 0 and res[key]["cpu_time"] >= 0
+    # the CLI imports more than a bare interpreter, a whole job more than the CLI
+    assert res["python_start"]["max_rss"] < res["cli_help"]["max_rss"]
+    assert res["cli_help"]["max_rss"] < res["train_eval"]["max_rss"]
