@@ -138,6 +138,8 @@ def profile_block(res: pd.DataFrame, snakemake: dict[str, float], source: str) -
              f"{TIME_MARGIN:g} x (s + 2 x start-up s) / 60) min,",
              f"# floors {MEM_FLOOR_MB} MB / {TIME_FLOOR_MIN} min, both x attempt (the retry "
              "gets twice). Numbers: benchmarks/slurm_resources.tsv.",
+             "# Regenerate: .venv/bin/python benchmarks/slurm_resources.py --workdir "
+             "<finished default run> --write profiles/slurm/config.yaml",
              "set-resources:"]
     for r in res.itertuples():
         lines.append(f"  {r.rule}:  # {r.jobs} job(s), max {r.max_s:.1f} s, {r.max_rss_mb:.0f} MB")

@@ -49,6 +49,7 @@ groups:
 # one Snakemake start-up 7.3 s, 233 MB (a SLURM job runs two).
 # mem_mb = ceil100(1.5 x RSS + 2 x start-up RSS), runtime = ceil(3 x (s + 2 x start-up s) / 60) min,
 # floors 500 MB / 5 min, both x attempt (the retry gets twice). Numbers: benchmarks/slurm_resources.tsv.
+# Regenerate: .venv/bin/python benchmarks/slurm_resources.py --workdir <finished default run> --write profiles/slurm/config.yaml
 set-resources:
   compare_hhi:  # 1 job(s), max 2.4 s, 226 MB
     mem_mb: 900*attempt
