@@ -21,7 +21,8 @@
 # Environment:
 #   HAPSAL_PYTHON           interpreter with the locked environment (default: .venv/bin/python)
 #   HAPSAL_CLUSTER_TIMEOUT  seconds per snakemake run before it is killed (default 1800, a
-#                           hang guard: 11 min in all on 2 cores at load 9-15)
+#                           hang guard: 5 min in all on 2 cores at load 3-5, 11 min at
+#                           load 9-15)
 #   HAPSAL_CLUSTER_KEEP=1   keep the scratch directory also after success
 set -euo pipefail
 
