@@ -189,9 +189,13 @@ def test_plans_and_config_errors():
     names = [s for _, s in tp]
     assert all(names.count(f"TS{i}") == 2 for i in range(1, 17))
     vp = hri.validation_plan(CFG)
-    assert len(vp) == 18
+    # the paper's 18 trials (ES x C1-C3 x 2) first, in the order they have without extras,
+    # then our C3_oracle trials (ES x 2)
+    assert len(vp) == 24 and [c for _, _, c in vp[18:]] == ["C3_oracle"] * 6
     assert all(sum(1 for _, s, c in vp if (s, c) == (es, cc)) == 2
-               for es in ("ES1", "ES2", "ES3") for cc in ("C1", "C2", "C3"))
+               for es in ("ES1", "ES2", "ES3") for cc in ("C1", "C2", "C3", "C3_oracle"))
+    paper_only = {**CFG, "validation": {**CFG["validation"], "extra_conditions": []}}
+    assert [x[1:] for x in hri.validation_plan(paper_only)] == [x[1:] for x in vp[:18]]
     with pytest.raises(ValueError, match="TS99"):
         hri.simulate_training_trial(CFG, SUBJ, "TS99", "T", "S", seed=1)
     with pytest.raises(ValueError, match="condition"):
@@ -206,3 +210,73 @@ def test_config_matches_schema():
     bad = {"twin_hri": {**CFG, "controller": {**CFG["controller"], "n": 0}}}
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(bad, schema)
+
+
+def _quiet_subject(seed=7):
+    subj = dict(hri.draw_subject(CFG, seed))
+    subj.update(force_noise_N=0.0, wrist_torque_noise_Nm=0.0)
+    return subj
+
+
+def test_human_intrinsic_impedance_is_undelayed_voluntary_part_delayed():
+    from hapsal.twin.hri.human import SimulatedHuman
+
+    subj = _quiet_subject()
+    dt = 1.0 / CFG["sample_rate_hz"]
+    start = np.array(CFG["geometry"]["start"])
+    n = 200
+
+    def human():
+        return SimulatedHuman(CFG, subj, start, [B, B], None, 10.0, np.random.default_rng(0),
+                              n, dt, feedforward=10.0)
+
+    Q = np.tile(start, (n + 1, 1))
+    V = np.zeros((n + 1, 2))
+    a, b = human(), human()
+    k0 = int(0.8 / dt)                                    # plan started (reaction < 0.5 s)
+    for k in range(k0):
+        Fa, _ = a.force(k, k * dt, Q, V, np.zeros(2))
+        Fb, _ = b.force(k, k * dt, Q, V, np.zeros(2))
+    np.testing.assert_array_equal(Fa, Fb)
+    Qb = Q.copy()
+    Qb[k0] += [0.005, -0.003]                             # the hand is displaced *now*
+    Fa, _ = a.force(k0, k0 * dt, Q, V, np.zeros(2))
+    Fb, _ = b.force(k0, k0 * dt, Qb, V, np.zeros(2))
+    # same sample: only the intrinsic spring sees it (the delayed loop has not yet)
+    np.testing.assert_allclose(Fb[:2] - Fa[:2], -subj["stiffness_N_m"] * np.array([0.005, -0.003]),
+                               rtol=1e-9)
+    # the arm's inertia: accelerating the object forward pulls the handle back by m_arm a
+    c = human()
+    for k in range(k0):
+        c.force(k, k * dt, Q, V, np.zeros(2))
+    Fc, _ = c.force(k0, k0 * dt, Q, V, np.array([0.4, 0.0]))
+    assert Fc[0] - Fa[0] == pytest.approx(-subj["arm_mass_kg"] * 0.4, rel=1e-9)
+
+
+def test_human_effort_drops_when_the_robot_helps():
+    """Same subject, plan and noise: a passive follower (C1) vs a robot pulling toward the
+    human's own target from the start (C2, ES1). A human that ignored the help would push as
+    hard with help as without it; this one lets the robot carry the object and relaxes."""
+    from hapsal.hri.task_metrics import trial_task_metrics
+
+    for seed in (7, 8, 9):
+        subj = hri.draw_subject(CFG, seed)
+        out = {}
+        for cond in ("C1", "C2"):
+            tr = hri.simulate_validation_trial(CFG, subj, "ES1", cond, "V", "S", seed=99)
+            assert tr.meta["parked"]
+            out[cond] = trial_task_metrics(tr.data, tr.meta)
+        assert out["C2"]["F_H_AVE"] < 0.6 * out["C1"]["F_H_AVE"]      # effort drops
+        assert out["C2"]["P_AVE"] < 0.6 * out["C1"]["P_AVE"]
+        assert out["C2"]["TCT"] <= out["C1"]["TCT"] * 1.05              # and the task not slower
+    # within a trial, same plan phase: after C3's hand-over (always-WH classifier) the human
+    # pushes far less than in the same trial with a passive follower
+    subj = _quiet_subject(8)
+    helped = hri.simulate_validation_trial(CFG, subj, "ES1", "C3", "V", "S", seed=99,
+                                           online_classifier=OnlineClassifier(_Const("WH")))
+    passive = hri.simulate_validation_trial(CFG, subj, "ES1", "C1", "V", "S", seed=99)
+    k = int(round(helped.meta["events"]["robot_proactive_s"][0] * CFG["sample_rate_hz"]))
+    w = slice(k + 12, k + 125)                            # 0.1 s to 1.0 s after it
+    f_help, f_pass = (np.hypot(*_object_frame(tr, "H")[0][w, :2].T).mean()
+                      for tr in (helped, passive))
+    assert f_help < 0.6 * f_pass

@@ -52,21 +52,60 @@ twin_hri:
     fatt_ramp_s: 0.5             # F_ATT scaled linearly to zero after a CD/CP decision
     vote_window: 20
     vote_hop: 10
-  human:                         # per-subject parameters: normal(mean, sd) clipped to [min, max]
-    stiffness_N_m:        {mean: 200.0, sd: 30.0, min: 120.0, max: 300.0}
-    damping_Ns_m:         {mean: 25.0, sd: 5.0, min: 10.0, max: 40.0}
-    feedforward_gain:     {mean: 0.6, sd: 0.15, min: 0.2, max: 1.0}   # share of v_ref/K_A
+  # Simulated human (hapsal.twin.hri.human): F_H = sat(K (x_d - x) + B (v_d - v) + c_hat |v_nom| u
+  # + K_I I) - m_arm a. Intrinsic impedance undelayed; plan timing, feed-forward and integral
+  # use the delayed, forward-model-extrapolated state. Per-subject draws: normal(mean, sd)
+  # clipped to [min, max]. None of these values was chosen to match the paper's results.
+  human:
+    # Intrinsic endpoint stiffness (muscle + short-latency reflex): a few hundred N/m in the
+    # horizontal plane (Mussa-Ivaldi, Hogan & Bizzi 1985, static; Burdet et al. 2001, during
+    # movement; Perreault et al. 2004, rising with voluntary force).
+    stiffness_N_m:        {mean: 300.0, sd: 60.0, min: 150.0, max: 500.0}
+    # Intrinsic endpoint damping: about 5-20 N s/m (Tsuji et al. 1995; Perreault et al. 2004).
+    damping_Ns_m:         {mean: 12.0, sd: 3.0, min: 5.0, max: 25.0}
+    # Effective hand/forearm mass at the endpoint: about 1-2 kg (Tsuji et al. 1995; Dolan,
+    # Friedman & Nagurka 1993); the object must accelerate it with the box.
+    arm_mass_kg:          {mean: 1.5, sd: 0.3, min: 0.8, max: 2.5}
+    # Slow voluntary integral for the final positioning inside the 2-cm target (the screen
+    # turns green only there). Reason: integral time K / K_I of about 2 s, slower than the
+    # movement itself, so it only removes the residual error.
     integral_gain_N_m_s:  {mean: 150.0, sd: 30.0, min: 60.0, max: 250.0}
+    # Force the arm is willing to exert on the handle. Reason: a comfortable one-arm push,
+    # well below standing one-arm push/pull strength (order 50-100 N; Chaffin, Andersson &
+    # Martin, Occupational Biomechanics).
     force_max_N:          {mean: 35.0, sd: 5.0, min: 25.0, max: 45.0}
+    # Delay of the voluntary (haptic/visual) feedback loop: long-latency transcortical
+    # responses at 50-100 ms (Pruszynski & Scott 2012), visually guided online corrections at
+    # 100-150 ms (Saunders & Knill 2003).
     feedback_delay_s:     {mean: 0.12, sd: 0.02, min: 0.08, max: 0.18}
+    # Reaction to the start message and to a new target on the screen: simple visual reaction
+    # about 0.2-0.25 s (Luce 1986) plus choosing the new target (Hick 1952).
     visual_reaction_s:    {mean: 0.35, sd: 0.05, min: 0.25, max: 0.50}
+    # Mean speed of the planned movement (duration = distance / mean speed). Reason: a slow,
+    # accurate transport of a 2.5-kg box into a 2-cm target; the paper gives no number.
     mean_speed_m_s:       {mean: 0.12, sd: 0.02, min: 0.08, max: 0.16}
+    # Physiological force fluctuations of a few percent of the force, low-pass (Slifkin &
+    # Newell 1999; Jones, Hamilton & Wolpert 2002): about 1 N at 10-20 N.
     force_noise_N:        {mean: 0.8, sd: 0.2, min: 0.3, max: 1.5}
-    vertical_force_N:     {mean: 3.0, sd: 1.5, min: 0.0, max: 6.0}    # weight the human carries
-    wrist_torque_noise_Nm: {mean: 0.05, sd: 0.015, min: 0.02, max: 0.1}
-    noise_tau_s: 0.15            # low-pass time constant of the human force/torque noise
-    integral_zone_m: 0.05        # fine positioning: integrate the error only this close
-    min_move_time_s: 0.8         # shortest minimum-jerk movement
+    vertical_force_N:     {mean: 3.0, sd: 1.5, min: 0.0, max: 6.0}    # share of the weight the human carries
+    wrist_torque_noise_Nm: {mean: 0.05, sd: 0.015, min: 0.02, max: 0.1}  # same, wrist torques
+    noise_tau_s: 0.15            # low-pass time constant of the force/torque fluctuations (same sources)
+    integral_zone_m: 0.05        # fine positioning: integrate the error only this close (reason: last 5 cm)
+    min_move_time_s: 0.8         # shortest planned movement (reason: minimum-jerk reaches last >= 0.5-1 s)
+    # Progress gating of the plan (lag of the perceived object behind the plan along the
+    # path). Reason: a lag below half the 2-cm target tolerance is not corrected (nominal
+    # pace); at twice the tolerance the human waits for the object (plan stalls).
+    gate_free_m: 0.01
+    gate_stall_m: 0.04
+    # Effort adaptation dc_hat/dt = gamma eps |v_nom|/v_peak (error/effort trade-off: Emken et
+    # al. 2007; Franklin et al. 2008; effort sharing with a helping partner: Reed & Peshkin
+    # 2008, Ganesh et al. 2014, Takagi et al. 2017). Reason for the value: the feed-forward
+    # can move by the follower's whole 1/K_A (60 N s/m) within about one second of a fully
+    # stalled or fully carried movement; no direct measurement of this rate was found.
+    adaptation_rate_Ns_m_s: 100.0
+    # c_hat before the familiarisation trial. Reason: no internal model of the robot yet;
+    # the box alone needs almost no horizontal force.
+    feedforward_prior_Ns_m: 0.0
   truth:
     same_target_tol_m: 0.05      # robot and human targets closer than this: the same target
     same_line_tol_rad: 0.15      # targets within this angle from the APF start: same direction
@@ -74,6 +113,9 @@ twin_hri:
     repetitions: 2
     order_seed: 3101             # one fixed randomised order, the same for every subject
     order: null                  # or an explicit list of 32 scenario names
+    # One WH trial with the robot before the sessions (3.2.1.2), training flow; the human's
+    # feed-forward at its end starts every later trial (training and validation subjects).
+    familiarisation: {robot: B, human: [B, B]}
     scenarios:                   # Table 3.1; switch_progress: fraction of the way to the
       TS1:  {robot: B, human: [B, B]}          # initial human target at which the screen
       TS2:  {robot: E, human: [E, E]}          # shows the final target
@@ -96,6 +138,10 @@ twin_hri:
     order_seed: 3202
     order: null                  # or an explicit list of 18 [scenario, condition] pairs
     conditions: [C1, C2, C3]
+    # Ours, not in the paper: C3 with the role switch taken from the twin's ground truth
+    # (through the same 20/10 voting buffer) instead of the forest; trials V19-V24 after the
+    # paper's 18, so those keep their order. [] to leave it out.
+    extra_conditions: [C3_oracle]
     c2_robot_target: B           # C2: fixed APF target whatever the human does
     scenarios:
       ES1: {human: [B, B]}

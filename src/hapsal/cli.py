@@ -369,36 +369,50 @@ def cmd_compare(args: argparse.Namespace) -> None:
 
 # ----------------------------------------------------------------------------- hri
 def cmd_task_metrics(args: argparse.Namespace) -> None:
-    """Task metrics V_AVE, F_H_AVE, P_AVE, TCT per validation trial (3.2.2.1.1)."""
+    """Task metrics V_AVE, F_H_AVE, P_AVE, TCT (xy plane) per validation trial (3.2.2.1.1)."""
     import pandas as pd
 
-    from hapsal.hri.task_metrics import task_metrics
+    from hapsal.hri.task_metrics import trial_task_metrics
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
-    from hapsal.torque.summation import sensor_to_object
 
     cfg = _section(args, "twin_hri")
     rows = []
     for path in args.inputs:
         meta = _read_json(_sidecar_of(path))
-        t = pd.read_parquet(path)
-        geo = meta["sensors"]["H"]
-        # The human force in the object (= robot base, translation only) frame.
-        F_H, _, _ = sensor_to_object(
-            t[["H_Fx", "H_Fy", "H_Fz"]].to_numpy(), t[["H_Tx", "H_Ty", "H_Tz"]].to_numpy(),
-            geo["position_m"], geo["rotation_sensor_to_object"],
-        )
-        m = task_metrics(
-            t["time"].to_numpy(), None, F_H,
-            threshold_frac=cfg["task_threshold_frac"],
-            pos=t[["pos_x", "pos_y"]].to_numpy(),
-        )
-        rows.append({
-            "subject": meta["subject"], "trial": meta["trial"],
-            "scenario": meta["scenario"], "condition": meta["condition"], **m,
-        })
+        m = trial_task_metrics(pd.read_parquet(path), meta, cfg["task_threshold_frac"])
+        rows.append({"subject": meta["subject"], "trial": meta["trial"],
+                     "scenario": meta["scenario"], "condition": meta["condition"], **m})
     write_csv(pd.DataFrame(rows), args.out)
     write_provenance(args.out, args.inputs, cfg, "task_metrics")
+
+
+def cmd_online_quality(args: argparse.Namespace) -> None:
+    """Online classification quality of C3 (and C3_oracle) trials against the ground truth."""
+    import pandas as pd
+
+    from hapsal.hri.online_quality import summarise_online_quality, trial_online_quality
+    from hapsal.io.atomic import write_csv
+    from hapsal.report.provenance import write_provenance
+    from hapsal.report.summarize import to_markdown
+
+    ctl = _section(args, "twin_hri")["controller"]
+    rows = []
+    for path in args.inputs:
+        truth = Path(str(path).removesuffix(".parquet") + ".truth.csv")
+        if not truth.exists():
+            raise CliError(f"{truth}: ground truth not found (simulated trials only). Fix: "
+                           "pass raw trials of simulated subjects.")
+        rows.append(trial_online_quality(pd.read_parquet(path), pd.read_csv(truth),
+                                         _read_json(_sidecar_of(path)),
+                                         int(ctl["vote_window"]), int(ctl["vote_hop"])))
+    per_trial = pd.DataFrame(rows)
+    table = summarise_online_quality(per_trial)
+    write_csv(table, args.out)
+    write_csv(per_trial, args.per_trial)
+    Path(str(args.out).removesuffix(".csv") + ".md").write_text(to_markdown(table))
+    for out in (args.out, args.per_trial):
+        write_provenance(out, args.inputs, ctl, "online_quality")
 
 
 def cmd_anova(args: argparse.Namespace) -> None:
@@ -496,6 +510,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--inputs", nargs="+", required=True)
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_task_metrics)
+
+    p = sub.add_parser("online-quality", help="C3 online classification vs ground truth")
+    _add_config_args(p)
+    p.add_argument("--inputs", nargs="+", required=True, help="raw C3 / C3_oracle trials")
+    p.add_argument("--out", required=True, help="pooled table (CSV; a .md copy beside it)")
+    p.add_argument("--per-trial", required=True, help="per-trial table (CSV)")
+    p.set_defaults(func=cmd_online_quality)
 
     p = sub.add_parser("anova", help="one-way ANOVA + Tukey (+ RM-ANOVA) on a CSV")
     p.add_argument("--input", required=True)

@@ -232,6 +232,19 @@ HRI_VALID_TRIALS = [t for t, _, _ in HRI_VALID_PLAN]
 HRI_TRAIN_SUBJECTS = subjects("hri", experiment="training")
 HRI_VALID_SUBJECTS = subjects("hri", experiment="validation")
 HRI_RATE = config["twin_hri"]["sample_rate_hz"]
+HRI_EXTRA_CONDITIONS = list(
+    config["twin_hri"]["validation"].get("extra_conditions") or []
+)
+
+
+def hri_online_trials():
+    """Raw C3 and C3_oracle trials of the simulated validation subjects (ground truth)."""
+    return [
+        f"raw/hri/{s}/{t}.parquet"
+        for s in subjects("hri", "validation", "simulated")
+        for t, _, c in HRI_VALID_PLAN
+        if c in ("C3", "C3_oracle")
+    ]
 
 
 def _sim_outputs(trials):
@@ -254,6 +267,8 @@ def chapter3_targets():
     ]
     if HRI_VALID_SUBJECTS:
         targets += ["results/tables/anova_hri.csv"]
+    if hri_online_trials():
+        targets += ["results/tables/online_quality_hri.csv"]
     return targets + chapter3_figures()
 
 

@@ -251,3 +251,29 @@ rule task_metrics_hri:
     shell:
         "hapsal task-metrics --params-json {params.cfg:q} --inputs {input}"
         " --out {output} > {log} 2>&1"
+
+
+rule online_quality_hri:
+    input:
+        trials=lambda w: hri_online_trials(),
+        truth=lambda w: [
+            t.replace(".parquet", ".truth.csv") for t in hri_online_trials()
+        ],
+    output:
+        table="results/tables/online_quality_hri.csv",
+        md="results/tables/online_quality_hri.md",
+        per_trial="results/hri/online_quality_trials.csv",
+    log:
+        "results/logs/online_quality_hri.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=lambda w: section("twin_hri"),
+    shell:
+        "hapsal online-quality --params-json {params.cfg:q} --inputs {input.trials}"
+        " --out {output.table}"
+        " --per-trial {output.per_trial} > {log} 2>&1"

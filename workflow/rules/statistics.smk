@@ -1,12 +1,21 @@
 # Task performance statistics (Section 3.2.2.1.1): per scenario and metric, one-way ANOVA
 # across C1-C3 with Tukey post-hoc (as in the paper) and, beside it, a repeated-measures
-# ANOVA (the design is within-subject).
+# ANOVA (the design is within-subject); with extra conditions (C3_oracle, ours) also a
+# one-way ANOVA + Tukey over all conditions (*_oracle_hri.csv).
 
 
 rule statistics_hri:
     input:
         expand("results/hri/task_metrics/{subject}.csv", subject=HRI_VALID_SUBJECTS),
     output:
+        **(
+            {
+                "anova_oracle": "results/tables/anova_oracle_hri.csv",
+                "tukey_oracle": "results/tables/tukey_oracle_hri.csv",
+            }
+            if HRI_EXTRA_CONDITIONS
+            else {}
+        ),
         metrics="results/tables/task_metrics_hri.csv",
         anova="results/tables/anova_hri.csv",
         tukey="results/tables/tukey_hri.csv",

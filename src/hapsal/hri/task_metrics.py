@@ -20,13 +20,17 @@ time of the trial"):
   the object frame is parallel to it). If ``V`` has 2 columns, ``F_H . V`` uses its xy part.
 
 A trial that never moves (max speed 0) or with ``t_f <= t_i`` gives NaN metrics.
+
+The paper's metrics are in the xy plane ("We concentrated on the forces applied in the xy
+plane", 3.2.2.1.1): :func:`trial_task_metrics` passes the xy human force and velocity, so
+``|F_H|`` leaves out the vertical force the human spends carrying part of the weight.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["task_metrics"]
+__all__ = ["task_metrics", "trial_task_metrics"]
 
 
 def _trapz(y: np.ndarray, t: np.ndarray) -> float:
@@ -79,3 +83,23 @@ def task_metrics(time: np.ndarray, V: np.ndarray | None, F_H: np.ndarray,
         "t_i": float(tt[0]),
         "t_f": float(tt[-1]),
     }
+
+
+def trial_task_metrics(table, meta: dict, threshold_frac: float = 0.02) -> dict:
+    """Task metrics of one raw pHRI trial (``raw/hri/<subject>/<trial>.parquet`` + sidecar) in
+    the xy plane, plus ``parked`` (the trial ended by parking, not by the time cap) and
+    ``duration_s``.  The human force is rotated from the sensor frame into the object frame
+    (= robot base frame, translation only); the velocity is derived from the positions."""
+    from hapsal.torque.summation import sensor_to_object
+
+    geo = meta["sensors"]["H"]
+    F_H, _, _ = sensor_to_object(
+        table[["H_Fx", "H_Fy", "H_Fz"]].to_numpy(), table[["H_Tx", "H_Ty", "H_Tz"]].to_numpy(),
+        geo["position_m"], geo["rotation_sensor_to_object"],
+    )
+    time = table["time"].to_numpy()
+    m = task_metrics(time, None, F_H[:, :2], threshold_frac=threshold_frac,
+                     pos=table[["pos_x", "pos_y"]].to_numpy())
+    m["parked"] = bool(meta.get("parked", True))
+    m["duration_s"] = float(meta.get("duration_s", time[-1] - time[0]))
+    return m

@@ -46,35 +46,20 @@ def _stats_hri(args: argparse.Namespace) -> None:
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
     from hapsal.report.summarize import to_markdown
-    from hapsal.statistics.anova import analyse
+    from hapsal.statistics.hri import task_statistics
 
     cfg = json.loads(args.params_json) if args.params_json else {}
     metrics = cfg.get("metrics", ["V_AVE", "TCT", "F_H_AVE", "P_AVE"])
     tm = pd.concat([pd.read_csv(p) for p in args.inputs], ignore_index=True)
     out = Path(args.out_dir)
-    # The unit of analysis is a subject's mean of its two repetitions per cell.
-    cell = tm.groupby(["subject", "scenario", "condition"], as_index=False)[metrics].mean()
-    parts: dict[str, list[pd.DataFrame]] = {"anova": [], "tukey": [], "rm_anova": []}
-    n_subjects = cell["subject"].nunique()
-    # Mauchly's sphericity test (and so the RM-ANOVA) needs more subjects than conditions.
-    rm_ok = n_subjects > cell["condition"].nunique()
-    for sc in sorted(cell["scenario"].unique()):
-        for m in metrics:
-            d = cell[cell["scenario"] == sc]
-            res = analyse(d, dv=m, between="condition", within="condition" if rm_ok else None,
-                          subject="subject" if rm_ok else None)
-            if not rm_ok:
-                res["rm_anova"] = pd.DataFrame([{
-                    "note": f"skipped: {n_subjects} subjects, RM-ANOVA needs more subjects "
-                            "than conditions"}])
-            for k, df in res.items():
-                parts[k].append(df.assign(scenario=sc, metric=m))
+    tables = task_statistics(tm, metrics, alpha=cfg.get("alpha", 0.05),
+                             effsize=cfg.get("effect_size", "hedges"),
+                             correction=cfg.get("rm_correction", True))
     write_csv(tm, out / "task_metrics_hri.csv")
-    md = ["# pHRI task metrics: statistics", ""]
-    for k, frames in parts.items():
-        df = pd.concat(frames, ignore_index=True)
-        cols = ["scenario", "metric"] + [c for c in df.columns if c not in ("scenario", "metric")]
-        df = df[cols]
+    md = ["# pHRI task metrics: statistics", "",
+          "Tables without suffix: the paper's family C1-C3; `_oracle`: all conditions "
+          "including C3_oracle (ours).", ""]
+    for k, df in tables.items():
         write_csv(df, out / f"{k}_hri.csv")
         write_provenance(out / f"{k}_hri.csv", args.inputs, cfg, "stats_hri")
         md += [f"## {k}", "", to_markdown(df)]

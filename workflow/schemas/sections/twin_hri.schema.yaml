@@ -68,14 +68,15 @@ properties:
       human:
         type: object
         additionalProperties: false
-        required: [stiffness_N_m, damping_Ns_m, feedforward_gain, integral_gain_N_m_s,
+        required: [stiffness_N_m, damping_Ns_m, arm_mass_kg, integral_gain_N_m_s,
                    force_max_N, feedback_delay_s, visual_reaction_s, mean_speed_m_s,
                    force_noise_N, vertical_force_N, wrist_torque_noise_Nm, noise_tau_s,
-                   integral_zone_m, min_move_time_s]
+                   integral_zone_m, min_move_time_s, gate_free_m, gate_stall_m,
+                   adaptation_rate_Ns_m_s, feedforward_prior_Ns_m]
         properties:
           stiffness_N_m: {$ref: "#/definitions/dist"}
           damping_Ns_m: {$ref: "#/definitions/dist"}
-          feedforward_gain: {$ref: "#/definitions/dist"}
+          arm_mass_kg: {$ref: "#/definitions/dist"}
           integral_gain_N_m_s: {$ref: "#/definitions/dist_pos"}
           force_max_N: {$ref: "#/definitions/dist_pos"}
           feedback_delay_s: {$ref: "#/definitions/dist_pos"}
@@ -87,6 +88,10 @@ properties:
           noise_tau_s: {type: number, exclusiveMinimum: 0}
           integral_zone_m: {type: number, minimum: 0}
           min_move_time_s: {type: number, exclusiveMinimum: 0}
+          gate_free_m: {type: number, minimum: 0}
+          gate_stall_m: {type: number, exclusiveMinimum: 0}
+          adaptation_rate_Ns_m_s: {type: number, minimum: 0}
+          feedforward_prior_Ns_m: {type: number, minimum: 0}
       truth:
         type: object
         additionalProperties: false
@@ -97,11 +102,18 @@ properties:
       training:
         type: object
         additionalProperties: false
-        required: [repetitions, order_seed, scenarios]
+        required: [repetitions, order_seed, scenarios, familiarisation]
         properties:
           repetitions: {type: integer, minimum: 1, default: 2}
           order_seed: {type: integer}
           order: {type: [array, "null"], items: {type: string}}
+          familiarisation:
+            type: object
+            additionalProperties: false
+            required: [robot, human]
+            properties:
+              robot: {type: string}
+              human: {$ref: "#/definitions/human_targets"}
           scenarios:
             type: object
             additionalProperties:
@@ -125,6 +137,9 @@ properties:
           conditions:
             type: array
             items: {enum: [C1, C2, C3]}
+          extra_conditions:
+            type: [array, "null"]
+            items: {enum: [C3_oracle]}
           c2_robot_target: {type: string, default: B}
           scenarios:
             type: object

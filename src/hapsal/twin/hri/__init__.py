@@ -11,7 +11,6 @@ box only translates in the horizontal xy plane of the robot base frame.  Modules
   (:class:`hapsal.hri.controller.RobotController`), ground truth and logged events.
 """
 
-from hapsal.twin.hri.human import draw_subject
 from hapsal.twin.hri.loop import (
     CONDITIONS,
     DATA_COLUMNS,
@@ -21,6 +20,7 @@ from hapsal.twin.hri.loop import (
     simulate_validation_trial,
 )
 from hapsal.twin.hri.plans import training_plan, validation_plan
+from hapsal.twin.hri.subject import draw_subject
 
 __all__ = ["SimulatedHriTrial", "draw_subject", "training_plan", "validation_plan",
            "simulate_training_trial", "simulate_validation_trial", "behaviour_segments",

@@ -135,8 +135,9 @@ def _simulate(cfg, subj, human_names, switch_progress, policy, robot_target, see
 
     htargets = [target_xy(cfg, h) for h in human_names]
     timeout = float(cfg.get("switch_timeout_s", cfg["training"].get("switch_timeout_s", 10.0)))
+    c0 = subj.get("feedforward_Ns_m", float(cfg["human"]["feedforward_prior_Ns_m"]))
     human = SimulatedHuman(cfg, subj, start, htargets, switch_progress, timeout, rng, n_max, dt,
-                           float(cfg["controller"]["K_A"]))
+                           c0)
     plant = Plant(cfg, rng, n_max)
     ctrl = RobotController(ControllerParams.from_config(cfg), policy,
                            target=None if robot_target is None else target_xy(cfg, robot_target),
@@ -211,7 +212,8 @@ def _simulate(cfg, subj, human_names, switch_progress, policy, robot_target, see
         "target_reached_s": float((n - n_wait) * dt) if parked else None,
         "parked_s": float(n * dt) if parked else None,
     }
-    return data, seg, {"parked": parked, "duration_s": n * dt, "events": events}
+    return data, seg, {"parked": parked, "duration_s": n * dt, "events": events,
+                       "feedforward_learnt": human.learnt_feedforward(n), "human": human}
 
 
 def _meta(cfg, subject, trial_id, scenario, condition, seed, info, extra) -> dict:
@@ -243,6 +245,21 @@ def _meta(cfg, subject, trial_id, scenario, condition, seed, info, extra) -> dic
         "parked": bool(info["parked"]), "duration_s": float(info["duration_s"]),
         "source": "simulated", "seed": int(seed), **extra,
     }
+
+
+def familiarisation_feedforward(cfg: dict, subj: dict, seed: int) -> float:
+    """Feed-forward ``c_hat`` [N s/m] a subject takes from the familiarisation trial (3.2.1.2:
+    "one manipulation trial involving harmonious collaboration (WH) with the robot").
+
+    The trial (``training.familiarisation``: robot and human targets) runs the training flow
+    from ``human.feedforward_prior_Ns_m``; what it teaches
+    (:meth:`~hapsal.twin.hri.human.SimulatedHuman.learnt_feedforward`) starts every later trial.
+    """
+    cfg = section(cfg)
+    fam = get(cfg, "training.familiarisation")
+    subj = {k: v for k, v in subj.items() if k != "feedforward_Ns_m"}
+    _, _, info = _simulate(cfg, subj, list(fam["human"]), None, "assigned", fam["robot"], seed)
+    return float(info["feedforward_learnt"])
 
 
 def simulate_training_trial(cfg: dict, subj: dict, scenario: str, trial_id: str,
