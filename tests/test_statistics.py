@@ -176,3 +176,34 @@ def test_config_section_matches_schema():
     st = yaml.safe_load((root / "config/sections/statistics.yaml").read_text())["statistics"]
     out = analyse(_hand(), "F_H_AVE", "cond", alpha=st["alpha"], effsize=st["effect_size"])
     assert st["effect_size"] in out["tukey"].columns
+
+
+def test_task_statistics_keeps_the_paper_family_and_adds_the_oracle_family():
+    from hapsal.statistics.hri import task_statistics
+
+    rng = np.random.default_rng(5)
+    rows = []
+    for s in range(5):
+        for sc in ("ES1", "ES2"):
+            for c, mu in (("C1", 5.0), ("C2", 3.0), ("C3", 4.0), ("C3_oracle", 3.5)):
+                for rep in range(2):
+                    rows.append({"subject": f"S{s}", "scenario": sc, "condition": c,
+                                 "F_H_AVE": mu + rng.normal(0, 0.5), "rep": rep})
+    tm = pd.DataFrame(rows)
+    out = task_statistics(tm, ["F_H_AVE"])
+    assert set(out) == {"anova", "tukey", "rm_anova", "anova_oracle", "tukey_oracle"}
+    # paper family: exactly C1-C3, on subject means, identical to tukey() on that subset
+    tk = out["tukey"]
+    assert set(tk["A"]) | set(tk["B"]) == {"C1", "C2", "C3"} and len(tk) == 2 * 3
+    cell = tm.groupby(["subject", "scenario", "condition"], as_index=False)["F_H_AVE"].mean()
+    sub = cell[(cell.scenario == "ES1") & cell.condition.isin(["C1", "C2", "C3"])]
+    ref = tukey(sub, "F_H_AVE", "condition")
+    got = tk[tk.scenario == "ES1"].reset_index(drop=True)
+    np.testing.assert_allclose(got["p_tukey"], ref["p_tukey"], rtol=1e-12)
+    assert (out["anova"]["ddof1"] == 2).all() and (out["anova"]["ddof2"] == 15 - 3).all()
+    # all-conditions family: four groups, six pairs per scenario
+    assert len(out["tukey_oracle"]) == 2 * 6 and (out["anova_oracle"]["ddof1"] == 3).all()
+    assert set(task_statistics(tm[tm.condition != "C3_oracle"], ["F_H_AVE"])) == {
+        "anova", "tukey", "rm_anova"}
+    with pytest.raises(ValueError, match="P_AVE"):
+        task_statistics(tm, ["P_AVE"])

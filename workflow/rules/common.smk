@@ -309,6 +309,26 @@ def hri_fig39_trials():
     return picks
 
 
+def hri_comparison_inputs():
+    """Chapter 3 tables the paper comparison reads beyond the paper's own (ours)."""
+    out = []
+    if HRI_EXTRA_CONDITIONS and HRI_VALID_SUBJECTS:
+        out.append("results/tables/tukey_oracle_hri.csv")
+    if hri_online_trials():
+        out.append("results/tables/online_quality_hri.csv")
+    return out
+
+
+def hri_fig39_truth():
+    """Ground truth beside the Fig. 3.9 trials (simulated subjects only): shaded there."""
+    sim = set(subjects("hri", "validation", "simulated"))
+    return [
+        t.replace(".parquet", ".truth.csv")
+        for t in hri_fig39_trials()
+        if t.split("/")[2] in sim
+    ]
+
+
 def chapter3_figures():
     if not (HRI_TRAIN_SUBJECTS and HRI_VALID_SUBJECTS):
         return []

@@ -66,8 +66,12 @@ rule figures_chapter3:
     input:
         confusion="results/hri/classification/WPB_rf/confusion.csv",
         trials=lambda w: hri_fig39_trials(),
+        truth=lambda w: hri_fig39_truth(),
         metrics="results/tables/task_metrics_hri.csv",
         tukey="results/tables/tukey_hri.csv",
+        tukey_oracle=lambda w: (
+            ["results/tables/tukey_oracle_hri.csv"] if HRI_EXTRA_CONDITIONS else []
+        ),
     output:
         report(
             _fig("fig3_7_confusion")
@@ -84,7 +88,11 @@ rule figures_chapter3:
     resources:
         mem_mb=2000,
         runtime=5,
+    params:
+        oracle=lambda w, input: (
+            f"--tukey-oracle {input.tukey_oracle[0]}" if input.tukey_oracle else ""
+        ),
     shell:
         "hapsal figure chapter3 --confusion {input.confusion} --trials {input.trials}"
         " --metrics {input.metrics} --tukey {input.tukey} --out-dir results/figures"
-        " > {log} 2>&1"
+        " {params.oracle} > {log} 2>&1"

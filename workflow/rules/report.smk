@@ -18,6 +18,7 @@ rule paper_comparison:
                 "results/hri/compare/ci.csv",
                 "results/tables/tukey_hri.csv",
                 "results/tables/rm_anova_hri.csv",
+                *hri_comparison_inputs(),
             ]
             if chapter3_targets()
             else []

@@ -19,15 +19,39 @@ METRICS = (("V_AVE", "V_AVE (m/s)"), ("TCT", "TCT (s)"), ("F_H_AVE", "F_H_AVE (N
            ("P_AVE", "P_AVE (W)"))
 
 
+#: ground-truth shading as in Fig. 3.9 (WH yellow, CD grey, CP pink)
+SHADE = {"WH": "#fff3b0", "CD": "#d9d9d9", "CP": "#f7c6d9"}
+#: our extra condition, drawn hatched and labelled as ours
+OURS = {"C3_oracle": "C3_oracle (ours)"}
+
+
 def figure_online_trials(trials: Sequence[str | Path], stem: str | Path) -> None:
-    """Figure 3.9: human and robot xy forces (object frame) with raw and voted predictions."""
-    fig, axes = plt.subplots(2, len(trials), figsize=(4.0 * len(trials), 4.5), squeeze=False,
+    """Figure 3.9: human and robot xy forces (object frame) with raw and voted predictions.
+
+    Ground-truth behaviour (``<trial>.truth.csv`` beside a simulated trial) is shaded as in
+    the paper; vertical lines mark the logged events (robot proactive: green, back to
+    follower: red, new target on the screen: black dotted).
+    """
+    fig, axes = plt.subplots(2, len(trials), figsize=(4.0 * len(trials), 4.8), squeeze=False,
                              sharex="col")
     for col, path in enumerate(trials):
         path = Path(path)
         meta = json.loads(path.with_suffix(".json").read_text())
         t = pd.read_parquet(path)
         time = t["time"].to_numpy()
+        truth = path.with_name(path.stem + ".truth.csv")
+        ev = meta.get("events", {})
+        for ax in axes[:, col]:
+            if truth.exists():
+                for seg in pd.read_csv(truth).itertuples():
+                    ax.axvspan(seg.t_start, seg.t_end, color=SHADE.get(seg.behaviour, "w"),
+                               lw=0, zorder=0)
+            for x in ev.get("robot_proactive_s") or []:
+                ax.axvline(x, color="tab:green", lw=0.8)
+            for x in ev.get("robot_follower_s") or []:
+                ax.axvline(x, color="tab:red", lw=0.8)
+            if ev.get("target_switch_s") is not None:
+                ax.axvline(ev["target_switch_s"], color="k", ls=":", lw=0.8)
         ax = axes[0, col]
         for K, colour in (("H", "tab:blue"), ("R", "tab:red")):
             F, _, _ = sensor_to_object(
@@ -49,17 +73,34 @@ def figure_online_trials(trials: Sequence[str | Path], stem: str | Path) -> None
         ax.set_xlabel("time (s)")
     axes[0, 0].legend(fontsize=6, ncol=2)
     axes[1, 0].legend(fontsize=6)
-    fig.tight_layout()
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in SHADE.values()]
+    fig.legend(handles, [f"truth {b}" for b in SHADE], loc="lower center", ncol=3, fontsize=6,
+               frameon=False)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     save(fig, stem)
 
 
+def _order(conditions) -> list[str]:
+    paper = [c for c in ("C1", "C2", "C3") if c in conditions]
+    return paper + sorted(c for c in conditions if c not in paper)
+
+
 def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | Path,
-                        alpha: float = 0.05) -> None:
-    """Figure 3.10: mean ± SEM per scenario and condition, brackets where Tukey p < alpha."""
+                        alpha: float = 0.05, tukey_oracle: pd.DataFrame | None = None) -> None:
+    """Figure 3.10: mean ± SEM per scenario and condition, brackets where Tukey p < alpha.
+
+    Solid brackets: the paper's family (C1-C3, ``tukey``); dashed brackets: pairs with one of
+    our conditions from the all-conditions family (``tukey_oracle``).  Our conditions are
+    hatched and labelled "(ours)".
+    """
     scenarios = sorted(metrics["scenario"].unique())
-    conditions = sorted(metrics["condition"].unique())
+    conditions = _order(metrics["condition"].unique())
     fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.0))
     width = 0.8 / max(len(conditions), 1)
+    sig = [(tukey, "-")]
+    if tukey_oracle is not None and len(tukey_oracle):
+        ours = tukey_oracle["A"].isin(OURS) | tukey_oracle["B"].isin(OURS)
+        sig.append((tukey_oracle[ours], "--"))
     for ax, (m, label) in zip(axes, METRICS, strict=True):
         # Subject means first: the unit of analysis is the subject.
         g = metrics.groupby(["scenario", "condition", "subject"])[m].mean().reset_index()
@@ -68,19 +109,22 @@ def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | 
         for j, c in enumerate(conditions):
             s = stats[stats["condition"] == c].set_index("scenario").reindex(scenarios)
             x = np.arange(len(scenarios)) + (j - (len(conditions) - 1) / 2) * width
-            ax.bar(x, s["mean"], width, yerr=s["sem"], capsize=2, label=c)
+            ax.bar(x, s["mean"], width, yerr=s["sem"], capsize=2, label=OURS.get(c, c),
+                   hatch="//" if c in OURS else None, edgecolor="k" if c in OURS else None,
+                   lw=0.3)
         level = 0
         for i, sc in enumerate(scenarios):
-            sig = tukey[(tukey["scenario"] == sc) & (tukey["metric"] == m)
-                        & (tukey["p_tukey"] < alpha)]
-            for row in sig.itertuples():
-                a, b = conditions.index(row.A), conditions.index(row.B)
-                xa = i + (a - (len(conditions) - 1) / 2) * width
-                xb = i + (b - (len(conditions) - 1) / 2) * width
-                y = top * (1.05 + 0.08 * (level % 4))
-                ax.plot([xa, xa, xb, xb], [y * 0.98, y, y, y * 0.98], color="k", lw=0.7)
-                ax.text((xa + xb) / 2, y, "*", ha="center", va="bottom")
-                level += 1
+            for tk, ls in sig:
+                hit = tk[(tk["scenario"] == sc) & (tk["metric"] == m) & (tk["p_tukey"] < alpha)]
+                for row in hit.itertuples():
+                    a, b = conditions.index(row.A), conditions.index(row.B)
+                    xa = i + (a - (len(conditions) - 1) / 2) * width
+                    xb = i + (b - (len(conditions) - 1) / 2) * width
+                    y = top * (1.05 + 0.08 * (level % 5))
+                    ax.plot([xa, xa, xb, xb], [y * 0.98, y, y, y * 0.98], color="k", lw=0.7,
+                            ls=ls)
+                    ax.text((xa + xb) / 2, y, "*", ha="center", va="bottom")
+                    level += 1
         ax.set_xticks(range(len(scenarios)), scenarios)
         ax.set_ylabel(label)
     axes[0].legend(fontsize=6)
@@ -89,8 +133,10 @@ def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | 
 
 
 def chapter3_figures(confusion: str | Path, trials: Sequence[str | Path], metrics: str | Path,
-                     tukey: str | Path, out_dir: str | Path) -> None:
+                     tukey: str | Path, out_dir: str | Path,
+                     tukey_oracle: str | Path | None = None) -> None:
     out = Path(out_dir)
     figure_confusions([(confusion, "RF, WPB (WH/CD/CP)")], out / "fig3_7_confusion")
     figure_online_trials(trials, out / "fig3_9_online_c3")
-    figure_task_metrics(pd.read_csv(metrics), pd.read_csv(tukey), out / "fig3_10_task_metrics")
+    figure_task_metrics(pd.read_csv(metrics), pd.read_csv(tukey), out / "fig3_10_task_metrics",
+                        tukey_oracle=None if tukey_oracle is None else pd.read_csv(tukey_oracle))

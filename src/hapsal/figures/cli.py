@@ -27,7 +27,8 @@ def _chapter2(args: argparse.Namespace) -> None:
 def _chapter3(args: argparse.Namespace) -> None:
     from hapsal.figures.chapter3 import chapter3_figures
 
-    chapter3_figures(args.confusion, args.trials, args.metrics, args.tukey, args.out_dir)
+    chapter3_figures(args.confusion, args.trials, args.metrics, args.tukey, args.out_dir,
+                     tukey_oracle=args.tukey_oracle)
 
 
 def add_figure_commands(sub, add_config_args) -> None:
@@ -51,5 +52,6 @@ def add_figure_commands(sub, add_config_args) -> None:
     q.add_argument("--trials", nargs="+", required=True)
     q.add_argument("--metrics", required=True)
     q.add_argument("--tukey", required=True)
+    q.add_argument("--tukey-oracle", default=None, help="all-conditions Tukey (C3_oracle)")
     q.add_argument("--out-dir", required=True)
     q.set_defaults(func=_chapter3)

@@ -14,7 +14,9 @@ per condition and scenario (``summarise_online_quality``):
 * ``false_switches``: switches to follower at samples whose ground truth is WH (``false_CD``,
   ``false_CP`` by the decision), and the time from the preceding proactive switch to them;
 * ``handover_raw_*``: shares of WH/CD/CP among the first ``window`` raw predictions after
-  each proactive switch (what the forest sees at the follower -> proactive hand-over).
+  each proactive switch (what the forest sees at the follower -> proactive hand-over);
+* ``t_estimate_s``: time of the first target estimate (the follower phase before it gets no
+  help); ``target_error_m``: distance of that estimate from the human's initial target.
 """
 
 from __future__ import annotations
@@ -97,10 +99,21 @@ def trial_online_quality(table: pd.DataFrame, truth: pd.DataFrame, meta: dict,
         "false_CD": false_kind.count(2), "false_CP": false_kind.count(3),
         "false_switch_delay_mean_s": float(np.nanmean(false_delays)) if false_delays
         else np.nan,
+        "t_estimate_s": float(pro[0]) if pro else np.nan,
+        "target_error_m": _target_error(table, meta, pro, dt),
         "handover_raw_n": int(hand.size),
         **{f"handover_raw_{b}": int((hand == c).sum()) for b, c in _CODE.items()},
         "estimated": bool(pro),
     }
+
+
+def _target_error(table: pd.DataFrame, meta: dict, pro: list, dt: float) -> float:
+    geo, names = meta.get("geometry", {}), meta.get("human_targets") or []
+    if not pro or not names or "ctrl_target_x" not in table.columns:
+        return np.nan
+    k = min(int(round(pro[0] / dt)), len(table) - 1)
+    est = table[["ctrl_target_x", "ctrl_target_y"]].to_numpy()[k]
+    return float(np.hypot(*(est - np.asarray(geo["targets"][names[0]], float))))
 
 
 def summarise_online_quality(per_trial: pd.DataFrame) -> pd.DataFrame:
@@ -115,6 +128,7 @@ def summarise_online_quality(per_trial: pd.DataFrame) -> pd.DataFrame:
         rows.append({
             "condition": cond, "scenario": sc, "trials": len(g),
             "pp_accuracy": g["n_votes_correct"].sum() / n_v if n_v else np.nan,
+            "votes_per_trial": n_v / len(g),
             "wh_proactive_frac": (g["n_wh_after_estimate_proactive"].sum() / n_wh
                                   if n_wh else np.nan),
             "conflicts": int(g["n_conflicts"].sum()), "detected": n_det,
@@ -126,5 +140,7 @@ def summarise_online_quality(per_trial: pd.DataFrame) -> pd.DataFrame:
                                           else np.nan),
             **{f"handover_raw_{b}": (g[f"handover_raw_{b}"].sum() / n_h if n_h else np.nan)
                for b in _CODE},
+            "t_estimate_s": float(g["t_estimate_s"].mean()),
+            "target_error_m": float(g["target_error_m"].mean()),
         })
     return pd.DataFrame(rows)

@@ -166,6 +166,97 @@ def _pair(tukey: pd.DataFrame, metric: str, scenario: str, a: str, b: str):
     return None
 
 
+def _reduction(means: pd.DataFrame, metric: str, a: str, b: str) -> float:
+    return 100.0 * (means.loc[b, metric] - means.loc[a, metric]) / means.loc[b, metric]
+
+
+def _parking_lines(tm: pd.DataFrame) -> list[str]:
+    if "parked" not in tm.columns:
+        return []
+    capped = tm[~tm["parked"].astype(bool)]
+    c2es3 = tm[(tm["condition"] == "C2") & (tm["scenario"] == "ES3")]
+    ok = int(c2es3["parked"].astype(bool).sum())
+    line = (f"Parking check: {ok} of {len(c2es3)} C2/ES3 trials parked (the robot pulls toward "
+            "B while the human parks at C); ")
+    if capped.empty:
+        line += f"no trial of the {len(tm)} hit the time cap."
+    else:
+        line += (f"{len(capped)} of {len(tm)} trials hit the time cap: "
+                 + ", ".join(f"{r.subject}/{r.trial} ({r.scenario} {r.condition})"
+                             for r in capped.itertuples()) + ".")
+    return ["", line]
+
+
+def _oracle_lines(tables: Path) -> list[str]:
+    path = tables / "tukey_oracle_hri.csv"
+    if not path.exists():
+        return []
+    tk = pd.read_csv(path)
+    lines = ["", "C3_oracle (ours) against C3 and C1 (Tukey over all four conditions; "
+             "A − B and p):", "", "| metric | scenario | C3_oracle − C3 | C3_oracle − C1 |",
+             "|---|---|---|---|"]
+    for metric in ("V_AVE", "TCT", "F_H_AVE", "P_AVE"):
+        for sc in sorted(tk["scenario"].unique()):
+            cells = []
+            for other in ("C3", "C1"):
+                res = _pair(tk, metric, sc, "C3_oracle", other)
+                cells.append("—" if res is None else f"{res[0]:.3g}, p = {res[1]:.2g}")
+            lines.append(f"| {metric} | {sc} | {cells[0]} | {cells[1]} |")
+    return lines
+
+
+def _online_lines(tables: Path) -> list[str]:
+    path = tables / "online_quality_hri.csv"
+    if not path.exists():
+        return []
+    oq = pd.read_csv(path)
+    lines = ["", "### Online classification in the loop (ours, not in the paper)", "",
+             "Against the twin's ground truth (`results/tables/online_quality_hri.csv`): "
+             "decision accuracy = share of the voting buffer's decisions equal to the truth; "
+             "WH proactive = share of ground-truth WH time after the first target estimate "
+             "with the robot proactive; latency = ground-truth CD/CP onset (robot proactive) "
+             "to the switch to follower; false switches = switches during ground-truth WH. "
+             "After a CD/CP decision the robot is a follower by design (until it re-estimates "
+             "after a CD, for the rest of the trial after a CP), so in ES2/ES3 the WH "
+             "proactive share stays below 1 even for the oracle.",
+             "", "| condition | scenario | decision acc. | WH proactive | conflicts detected "
+             "| latency (s) | false switches / trial |", "|---|---|---|---|---|---|---|"]
+    for r in oq.itertuples():
+        lat = "—" if pd.isna(r.latency_mean_s) else f"{r.latency_mean_s:.2f}"
+        lines.append(f"| {r.condition} | {r.scenario} | {r.pp_accuracy:.3f} | "
+                     f"{r.wh_proactive_frac:.2f} | {r.detected}/{r.conflicts} | {lat} | "
+                     f"{r.false_switches_per_trial:.2f} |")
+    es1 = oq[(oq["condition"] == "C3") & (oq["scenario"] == "ES1")]
+    if len(es1):
+        r = es1.iloc[0]
+        verdict = "most" if r.wh_proactive_frac >= 0.5 else "less than half"
+        lines += ["", f"In ES1 (pure harmony) the C3 robot was proactive during {verdict} of "
+                  f"the WH time after its target estimate ({100 * r.wh_proactive_frac:.0f}%)."]
+        if r.false_switches_per_trial > 0:
+            lines[-1] += (
+                f" Measured cause: {r.false_switches_per_trial:.2f} false switches to follower "
+                f"per trial ({int(r.false_CP)} on a CP decision, after which the robot stays a "
+                f"follower by design, {int(r.false_CD)} on CD), on average "
+                f"{r.false_switch_delay_mean_s:.2f} s after the hand-over, i.e. at one of the "
+                "first votes; the forest's raw predictions in the 20 samples after the "
+                f"hand-over were WH {100 * r.handover_raw_WH:.0f}%, CD "
+                f"{100 * r.handover_raw_CD:.0f}%, CP {100 * r.handover_raw_CP:.0f}%.")
+            orc = oq[(oq["condition"] == "C3_oracle") & (oq["scenario"] == "ES1")]
+            if len(orc):
+                n = float(orc.iloc[0].votes_per_trial)
+                lines[-1] += (
+                    f" A trial that stays proactive takes about {n:.0f} decisions (C3_oracle); "
+                    "if each erred independently at C3's decision accuracy of "
+                    f"{100 * r.pp_accuracy:.1f}%, all of them would be right in "
+                    f"{100 * r.pp_accuracy ** n:.0f}% of the trials, and a single wrong one ends "
+                    "the help.")
+        lines += ["", f"Mean first target estimate at {r.t_estimate_s:.2f} s (the follower "
+                  "phase before it is not helped), "
+                  f"{100 * r.target_error_m:.1f} cm from the human's target on average (the "
+                  "ray/boundary intersection of the settled force direction)."]
+    return lines
+
+
 def hri_section(ref: dict, results: Path) -> list[str]:
     tables = results / "tables"
     lines = ["", "## Chapter 3 (pHRI)", ""]
@@ -185,16 +276,22 @@ def hri_section(ref: dict, results: Path) -> list[str]:
         return lines
     tm = pd.read_csv(metrics_path)
     means = tm.groupby("condition")[["F_H_AVE", "P_AVE"]].mean()
-    lines += ["", "Reductions (mean over all validation trials; reduction of C3 relative to "
-              "the other condition = 100·(other − C3)/other):", "",
-              "| metric | vs | paper (%) | ours (%) |", "|---|---|---|---|"]
+    oracle = "C3_oracle" in means.index
+    lines += ["", "Reductions (mean over all validation trials of a condition; reduction of A "
+              "relative to B = 100·(B − A)/B; F_H_AVE and P_AVE in the xy plane):", "",
+              "| metric | vs | paper C3 (%) | ours C3 (%) |"
+              + (" ours C3_oracle (%) |" if oracle else ""),
+              "|---|---|---|---|" + ("---|" if oracle else "")]
     for metric, paper in ref["reductions_pct"].items():
         for other in ("C1", "C2"):
-            ours = 100.0 * (means.loc[other, metric] - means.loc["C3", metric]) / means.loc[
-                other, metric]
-            lines.append(f"| {metric} | {other} | {paper[f'C3_vs_{other}']:.2f} | {ours:.2f} |")
+            row = (f"| {metric} | {other} | {paper[f'C3_vs_{other}']:.2f} | "
+                   f"{_reduction(means, metric, 'C3', other):.2f} |")
+            if oracle:
+                row += f" {_reduction(means, metric, 'C3_oracle', other):.2f} |"
+            lines.append(row)
     tukey = pd.read_csv(tables / "tukey_hri.csv")
-    lines += ["", "Significance statements of Section 3.2.2.1.1 (Tukey, p < 0.05):", "",
+    lines += ["", "Significance statements of Section 3.2.2.1.1 (Tukey over C1–C3 as in the "
+              "paper, p < 0.05):", "",
               "| metric | scenario | statement | ours: diff (A−B), p | verdict |",
               "|---|---|---|---|---|"]
     n_hold = 0
@@ -210,9 +307,14 @@ def hri_section(ref: dict, results: Path) -> list[str]:
         stmt = f"{a} vs {b}: " + {"<": "lower", ">": "higher", "ns": "not significant"}[rel]
         lines.append(f"| {metric} | {sc} | {stmt} | {ev} | {_verdict(ok)} |")
     lines += ["", f"{n_hold} of {len(HRI_STATEMENTS)} statements hold in our twin.",
-              "", "Task metrics as in 3.2.2.1.1: t_i = first sample whose object speed exceeds "
-              "2% of the trial's maximum; t_f = last such sample (the object stays below the "
-              "threshold afterwards, so the 2-s parking wait is excluded); TCT = t_f − t_i."]
+              "", "Task metrics as in 3.2.2.1.1, forces and power in the xy plane (\"We "
+              "concentrated on the forces applied in the xy plane\"): t_i = first sample whose "
+              "object speed exceeds 2% of the trial's maximum; t_f = last such sample (the "
+              "object stays below the threshold afterwards, so the 2-s parking wait is "
+              "excluded); TCT = t_f − t_i."]
+    lines += _parking_lines(tm)
+    lines += _oracle_lines(tables)
+    lines += _online_lines(tables)
     lines += analysis_choice(tables)
     return lines
 
