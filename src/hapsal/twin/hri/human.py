@@ -42,7 +42,6 @@ from __future__ import annotations
 from bisect import bisect_left
 
 import numpy as np
-from scipy.signal import lfilter
 
 from hapsal.twin.hri.plans import get, section
 from hapsal.twin.minjerk import mj_scalar, mj_shape
@@ -94,6 +93,9 @@ def ou_noise(rng: np.random.Generator, n: int, dim: int, sd: float, tau: float, 
     a = np.exp(-dt / tau)
     w = rng.standard_normal((n, dim)) * sd * np.sqrt(1 - a * a)
     zi = rng.standard_normal((1, dim)) * sd  # stationary start
+    # scipy.signal is imported here: common.smk imports this package at every parse.
+    from scipy.signal import lfilter
+
     return lfilter([1.0], [1.0, -a], w, axis=0, zi=zi * a)[0]
 
 
