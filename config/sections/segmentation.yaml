@@ -9,10 +9,17 @@ segmentation:
     restrict_to_airborne: true    # candidates only between lift-off and put-down
     ht_speed_threshold_m_s: 0.05  # HT: world horizontal (Y, Z) speed above this
     hr_yaw_rate_threshold_rad_s: 0.15   # HR: |d rot_x / dt| above this
-    ct_force_threshold_N: 3.0     # CT: opposing horizontal E/S force rise above baseline
-    ct_max_speed_m_s: 0.02        # CT: object horizontally (nearly) static
-    cr_torque_threshold_Nm: 0.5   # CR: opposing tau_E_x / tau_S_x rise above baseline
-    cr_max_yaw_rate_rad_s: 0.05   # CR: yaw (nearly) static
+    # Conflicts (CT, CR): a core where the partners push against each other while the object
+    # is (nearly) static, grown to where the opposition rises out of / falls back into the
+    # quiet-hold level (hapsal.segmentation.auto._grow_to_onset).
+    ct_force_threshold_N: 3.0     # CT core: opposing horizontal E/S force rise above baseline
+    ct_max_speed_m_s: 0.02        # CT core: object horizontally (nearly) static; faster motion after the core ends the conflict
+    cr_torque_threshold_Nm: 0.5   # CR core: opposing tau_E_x / tau_S_x rise above baseline
+    cr_max_yaw_rate_rad_s: 0.05   # CR core: yaw (nearly) static; faster rotation after the core ends the conflict
+    ct_onset_force_N: 1.0         # CT extent: opposition above this; ~2x the 99th percentile (0.3-0.45 N) of the smoothed opposition while the dyad holds still (tremor + sensor noise)
+    cr_onset_torque_Nm: 0.15      # CR extent: opposition above this; ~2x the 99th percentile (0.05-0.07 N m) of the smoothed opposition while the dyad holds still
+    ct_max_excursion_m: 0.1       # a conflict moves the object only by the holder's compliance; a range above 1/4 of the 0.35-0.40 m translations is a considerable movement
+    cr_max_excursion_rad: 0.3     # likewise for yaw: 1/5 of the 90 deg rotations (a 2.5 N m wrist torque against an 8 N m/rad arm deflects ~0.3 rad)
     baseline_window_s: 10.0       # trailing window of the conflict baseline
     baseline_quantile: 0.1        # baseline = this rolling quantile of the opposition signal
     split_dip_ratio: 0.5          # split HT/HR runs at speed dips below ratio x surrounding peaks (only for repeated kinds, e.g. HT, HT); 0 disables

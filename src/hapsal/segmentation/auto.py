@@ -68,7 +68,8 @@ _HHI_KEYS = (
     "smoothing_s", "rest_window_s", "lift_height_m", "restrict_to_airborne",
     "ht_speed_threshold_m_s", "hr_yaw_rate_threshold_rad_s",
     "ct_force_threshold_N", "ct_max_speed_m_s", "cr_torque_threshold_Nm",
-    "cr_max_yaw_rate_rad_s", "baseline_window_s", "baseline_quantile",
+    "cr_max_yaw_rate_rad_s", "ct_onset_force_N", "cr_onset_torque_Nm",
+    "ct_max_excursion_m", "cr_max_excursion_rad", "baseline_window_s", "baseline_quantile",
     "split_dip_ratio", "min_duration_s", "gap_close_s", "overlap_tolerance_s",
 )
 _HRI_KEYS = (
@@ -176,6 +177,40 @@ def _split_at_dips(mask: np.ndarray, speed: np.ndarray, ratio: float) -> np.ndar
     return mask & ~dip
 
 
+def _run_range(x: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """Per sample, max - min of ``x`` over the sample's run (``ids`` from ``_run_ids``)."""
+    g = pd.Series(x).groupby(ids)
+    return (g.transform("max") - g.transform("min")).to_numpy()
+
+
+def _grow_to_onset(core: np.ndarray, support: np.ndarray, moving: np.ndarray, pose: dict,
+                   max_rot_rad: float, max_trans_m: float) -> np.ndarray:
+    """Extent of the conflicts around their ``core`` samples (hysteresis, Section 2.1.5).
+
+    A run of ``support`` (opposition above the quiet-hold level) that contains a core sample
+    becomes a conflict from its start (the opposition leaves the noise: the partners begin to
+    push against each other while the object deflects into the holder's compliance) to the
+    earlier of its end (the opposition collapses) and the first ``moving`` sample after its
+    last core sample (the conflict resolves into motion). A run whose pose range exceeds
+    ``max_rot_rad`` (yaw) or ``max_trans_m`` (horizontal) is a considerable movement, not a
+    conflict: it keeps only its core samples.
+    """
+    ids = _run_ids(support | core)
+    has_core = np.bincount(ids, weights=core.astype(float)) > 0
+    idx = np.arange(core.size)
+    last_core = np.full(ids.max() + 1, -1)
+    np.maximum.at(last_core, ids[core], idx[core])
+    moved = np.cumsum(moving)
+    after = idx > last_core[ids]
+    settled = ~after | (moved == moved[np.clip(last_core[ids], 0, None)])
+    grown = (ids > 0) & has_core[ids] & settled
+    ids_g = _run_ids(grown)
+    static = ((_run_range(pose["yaw"], ids_g) <= max_rot_rad)
+              & (np.hypot(_run_range(pose["y"], ids_g), _run_range(pose["z"], ids_g))
+                 <= max_trans_m))
+    return core | (grown & static)
+
+
 # --------------------------------------------------------------------------- step 2
 def mask_to_episodes(
     time: np.ndarray, mask: np.ndarray, min_duration_s: float, gap_close_s: float
@@ -248,10 +283,24 @@ def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
 
     ht = air & (speed > cfg["ht_speed_threshold_m_s"])
     hr = air & (yaw_rate > cfg["hr_yaw_rate_threshold_rad_s"])
-    ct = air & (speed < cfg["ct_max_speed_m_s"]) & (
-        _above_baseline(c_t, n_b, q) > cfg["ct_force_threshold_N"])
+    rise_t = _above_baseline(c_t, n_b, q)
+    rise_r = _above_baseline(c_r, n_b, q)
+    # Core of a held conflict: strong opposition while the object is (nearly) static.
+    ct = air & (speed < cfg["ct_max_speed_m_s"]) & (rise_t > cfg["ct_force_threshold_N"])
     cr = air & (yaw_rate < cfg["cr_max_yaw_rate_rad_s"]) & (
-        _above_baseline(c_r, n_b, q) > cfg["cr_torque_threshold_Nm"])
+        rise_r > cfg["cr_torque_threshold_Nm"])
+    # Extent: from where the opposition leaves the quiet-hold fluctuation to where it
+    # returns, as long as the object makes no considerable movement meanwhile.
+    pose = {
+        "yaw": _smooth(np.unwrap(table["rot_x"].to_numpy(float)), n_s),
+        "y": _smooth(table["pos_y"].to_numpy(float), n_s),
+        "z": _smooth(table["pos_z"].to_numpy(float), n_s),
+    }
+    lim = (float(cfg["cr_max_excursion_rad"]), float(cfg["ct_max_excursion_m"]))
+    ct = _grow_to_onset(ct, air & (rise_t > cfg["ct_onset_force_N"]),
+                        speed >= cfg["ct_max_speed_m_s"], pose, *lim)
+    cr = _grow_to_onset(cr, air & (rise_r > cfg["cr_onset_torque_Nm"]),
+                        yaw_rate >= cfg["cr_max_yaw_rate_rad_s"], pose, *lim)
 
     # Consecutive same-kind behaviours in the table (e.g. HT, HT) need the dip split.
     repeats = {a for a, b in zip(expected, expected[1:], strict=False) if a == b}

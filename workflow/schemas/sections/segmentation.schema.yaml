@@ -16,6 +16,7 @@ properties:
         required: [smoothing_s, rest_window_s, lift_height_m, restrict_to_airborne,
                    ht_speed_threshold_m_s, hr_yaw_rate_threshold_rad_s, ct_force_threshold_N,
                    ct_max_speed_m_s, cr_torque_threshold_Nm, cr_max_yaw_rate_rad_s,
+                   ct_onset_force_N, cr_onset_torque_Nm, ct_max_excursion_m, cr_max_excursion_rad,
                    baseline_window_s, baseline_quantile, split_dip_ratio, min_duration_s,
                    gap_close_s, overlap_tolerance_s]
         properties:
@@ -29,6 +30,10 @@ properties:
           ct_max_speed_m_s: {$ref: "#/definitions/positive", description: "CT: horizontal speed below (m/s)."}
           cr_torque_threshold_Nm: {$ref: "#/definitions/positive", description: "CR: opposing tau_x rise above baseline (N m)."}
           cr_max_yaw_rate_rad_s: {$ref: "#/definitions/positive", description: "CR: |yaw rate| below (rad/s)."}
+          ct_onset_force_N: {$ref: "#/definitions/positive", description: "CT extent: opposing force rise above (N)."}
+          cr_onset_torque_Nm: {$ref: "#/definitions/positive", description: "CR extent: opposing torque rise above (N m)."}
+          ct_max_excursion_m: {$ref: "#/definitions/positive", description: "A conflict's horizontal pose range stays below (m)."}
+          cr_max_excursion_rad: {$ref: "#/definitions/positive", description: "A conflict's yaw range stays below (rad)."}
           baseline_window_s: {$ref: "#/definitions/positive", description: "Trailing baseline window (s)."}
           baseline_quantile: {type: number, minimum: 0, maximum: 1, description: "Rolling quantile used as baseline."}
           split_dip_ratio: {type: number, minimum: 0, maximum: 1, description: "Split repeated HT/HR at dips below ratio x peaks; 0 disables."}
