@@ -29,6 +29,21 @@ classification:
     test_trials: [T04, T08, T10, T11]
     rate_hz: 50                 # decimate 1 kHz features to this rate before training; null = full rate
     forward_max: 30             # forward selection over the first 1..forward_max MDI-ranked features
+    # Beyond the paper: how much the trial split moves the numbers. K splits drawn from a
+    # scheme (hapsal.classification.repeated); one job per split x feature set, so a cluster
+    # can run k: 100 (224 admissible splits with the default trial order). Cost per split:
+    # README, "Chapter 2 robustness".
+    repeated_splits:
+      k: 8
+      seed: 20240611
+      scheme: one_repetition    # n_test_trials scenarios, one repetition each (the other trains); or 'trials'
+      n_test_trials: 4          # the paper's 4 of 12 trials
+    # WPB on the default split at these rates (Hz; integer divisors of hhi.sample_rate_hz);
+    # 1000 Hz is the extra target `snakemake wpb_rate_1000` (not in `all`).
+    rate_sensitivity_hz: [25, 50, 100, 250]
+    # Twin only: these sets also trained/tested on the twins' ground-truth labels (a separate
+    # analysis; the default labels never come from the ground truth). [] disables it.
+    label_ablation_feature_sets: [FPB, WPB]
   hri:
     classes: [WH, CD, CP]       # Table 3.1 behaviours
     test_trials: 4              # every 4th of the 32 training trials -> 24 train / 8 test (3.2.1.3)

@@ -11,6 +11,8 @@ classification:
     test_trials: [T02]
     rate_hz: 50
     forward_max: 3
+    repeated_splits: {k: 2, seed: 1, scheme: trials, n_test_trials: 1}
+    rate_sensitivity_hz: [25, 50]
   hri:
     test_trials: 4
   bootstrap:

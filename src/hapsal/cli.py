@@ -283,16 +283,19 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
     cfg = _section(args, "classification")
     study_cfg = cfg[args.study]
     classes = study_cfg["classes"]
-    df = pd.read_parquet(args.dataset)
     if args.features_list:
         features = list(pd.read_csv(args.features_list)["feature"])[: args.n_features]
     else:
         features = feature_set(args.feature_set, partners=PARTNERS[args.study])
+    # Only the columns this run uses: one fold / split job reads a fraction of the table.
+    df = pd.read_parquet(args.dataset, columns=["subject", "trial", "time", "label", *features])
     if args.held_out:
         train, test = loso_split(df, args.held_out)
     else:
-        train, test = split_trials(df, study_cfg["test_trials"])
+        train, test = split_trials(df, args.test_trials or study_cfg["test_trials"])
     params = dict(cfg["models"][args.model])
+    if args.n_jobs is not None and "n_jobs" in params:
+        params["n_jobs"] = args.n_jobs  # the job's cores; forest results do not depend on it
     # Kernel SVMs scale quadratically with samples: an optional, seeded, stratified cap
     # on the training rows keeps the comparison model within the machine's budget.
     cap = params.pop("max_train_samples", None)
@@ -479,6 +482,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--n-features", type=int, default=None)
     p.add_argument("--model", choices=["rf", "svm", "mlp"], default="rf")
     p.add_argument("--held-out", default=None, help="subject left out (L1O)")
+    p.add_argument("--test-trials", nargs="+", default=None,
+                   help="test trial ids (default: classification.<study>.test_trials)")
+    p.add_argument("--n-jobs", type=int, default=None,
+                   help="cores of the job (overrides models.<model>.n_jobs)")
     p.add_argument("--save-model", action="store_true")
     p.add_argument("--out-dir", required=True)
     p.set_defaults(func=cmd_train_eval)
@@ -506,11 +513,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_anova)
 
+    from hapsal.classification.cli import add_robustness_commands
     from hapsal.figures.cli import add_figure_commands
     from hapsal.report.cli import add_report_commands
 
     add_figure_commands(sub, _add_config_args)
     add_report_commands(sub, _add_config_args)
+    add_robustness_commands(sub)
     return ap
 
 

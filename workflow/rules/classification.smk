@@ -47,7 +47,7 @@ rule train_rf_hhi:
     shell:
         "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set {wildcards.fset} --model rf"
-        " --out-dir results/hhi/classification/{wildcards.fset}_rf > {log} 2>&1"
+        " --n-jobs {threads} --out-dir results/hhi/classification/{wildcards.fset}_rf > {log} 2>&1"
 
 
 rule train_alt_hhi:
@@ -95,7 +95,7 @@ rule loso_fold_hhi:
     shell:
         "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set WPB --model rf --held-out {wildcards.subject}"
-        " --out-dir results/hhi/loso/{wildcards.subject} > {log} 2>&1"
+        " --n-jobs {threads} --out-dir results/hhi/loso/{wildcards.subject} > {log} 2>&1"
 
 
 rule forward_hhi:
@@ -119,7 +119,7 @@ rule forward_hhi:
     shell:
         "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input.data}"
         " --features-list {input.ranking} --n-features {wildcards.n} --model rf"
-        " --out-dir results/hhi/forward/{wildcards.n} > {log} 2>&1"
+        " --n-jobs {threads} --out-dir results/hhi/forward/{wildcards.n} > {log} 2>&1"
 
 
 rule compare_hhi:
@@ -182,3 +182,292 @@ rule summarize_hhi:
         "hapsal summarize-hhi --names {params.names} --dirs {params.dirs}"
         " --ci {input.ci} --mcnemar {input.mcnemar} --mdi {input.mdi}"
         " --out-dir results/tables > {log} 2>&1"
+
+
+# ---------------------------------------------------------------- Chapter 2 robustness
+# Beyond the paper (README, "Chapter 2 robustness"): K repeated trial splits (one job per
+# split x feature set), WPB at several training rates, and (twin only) the same forests on
+# the ground-truth labels. The default split, rate and labels of the paper table are unchanged.
+
+
+rule train_split_hhi:
+    input:
+        "results/hhi/dataset.parquet",
+    output:
+        run_files("results/hhi/splits/{split}/{fset}_rf", extra=["mdi.csv"]),
+    log:
+        "results/logs/train_split_hhi/{split}_{fset}.log",
+    benchmark:
+        "results/benchmarks/train_split_hhi/{split}_{fset}.tsv"
+    wildcard_constraints:
+        split=r"\d+",
+        fset="|".join(FEATURE_SETS),
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    params:
+        cfg=lambda w: section("classification"),
+        test=lambda w: " ".join(HHI_SPLITS[w.split]),
+    shell:
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
+        " --feature-set {wildcards.fset} --model rf --test-trials {params.test}"
+        " --n-jobs {threads} --out-dir results/hhi/splits/{wildcards.split}/{wildcards.fset}_rf"
+        " > {log} 2>&1"
+
+
+rule repeated_splits_hhi:
+    input:
+        runs=[
+            f"results/hhi/splits/{k}/{s}_rf/{n}"
+            for k, s in SPLIT_RUNS
+            for n in ("metrics.json", "predictions.parquet")
+        ],
+        loso="results/tables/loso_hhi.csv",
+    output:
+        [
+            f"results/tables/repeated_splits{n}_hhi.{ext}"
+            for n in ("", "_summary", "_pairs", "_claims")
+            for ext in ("csv", "md")
+        ],
+    log:
+        "results/logs/repeated_splits_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=lambda w: json.dumps(REPEATED, sort_keys=True),
+        splits=" ".join(k for k, _ in SPLIT_RUNS),
+        sets=" ".join(s for _, s in SPLIT_RUNS),
+        dirs=" ".join(f"results/hhi/splits/{k}/{s}_rf" for k, s in SPLIT_RUNS),
+        test=" ".join(",".join(HHI_SPLITS[k]) for k, _ in SPLIT_RUNS),
+    shell:
+        "hapsal robustness repeated-splits --params-json {params.cfg:q}"
+        " --splits {params.splits} --feature-sets {params.sets} --dirs {params.dirs}"
+        " --test-trials {params.test} --loso {input.loso} --out-dir results/tables"
+        " > {log} 2>&1"
+
+
+rule dataset_rate_hhi:
+    input:
+        expand("results/hhi/features/{subject}.parquet", subject=HHI_SUBJECTS),
+    output:
+        data="results/hhi/rates/{rate}/dataset.parquet",
+        prov="results/hhi/rates/{rate}/dataset.parquet.prov.json",
+    log:
+        "results/logs/dataset_rate_hhi/{rate}.log",
+    benchmark:
+        "results/benchmarks/dataset_rate_hhi/{rate}.tsv"
+    wildcard_constraints:
+        rate=r"[0-9.]+",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=6000,
+        runtime=10,
+    params:
+        source=config["hhi"]["sample_rate_hz"],
+    shell:
+        "hapsal dataset --inputs {input} --source-rate-hz {params.source}"
+        " --rate-hz {wildcards.rate} --out {output.data} > {log} 2>&1"
+
+
+rule train_rate_hhi:
+    input:
+        "results/hhi/rates/{rate}/dataset.parquet",
+    output:
+        run_files("results/hhi/rates/{rate}/WPB_rf", extra=["mdi.csv"]),
+    log:
+        "results/logs/train_rate_hhi/{rate}.log",
+    benchmark:
+        "results/benchmarks/train_rate_hhi/{rate}.tsv"
+    wildcard_constraints:
+        rate=r"[0-9.]+",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=lambda w: 4000 if float(w.rate) <= 250 else 16000,
+        runtime=lambda w: 30 if float(w.rate) <= 250 else 120,
+    params:
+        cfg=lambda w: section("classification"),
+    shell:
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
+        " --feature-set WPB --model rf --n-jobs {threads}"
+        " --out-dir results/hhi/rates/{wildcards.rate}/WPB_rf > {log} 2>&1"
+
+
+def _rate_table_cmd(rates):
+    dirs = [RATE_RUNS.get(r, f"results/hhi/rates/{r}/WPB_rf") for r in rates]
+    return " ".join(rates), " ".join(dirs)
+
+
+rule rate_sensitivity_hhi:
+    input:
+        [
+            f"{d}/{n}"
+            for d in RATE_RUNS.values()
+            for n in ("metrics.json", "predictions.parquet")
+        ],
+    output:
+        csv="results/tables/rate_sensitivity_hhi.csv",
+        md="results/tables/rate_sensitivity_hhi.md",
+    log:
+        "results/logs/rate_sensitivity_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=lambda w: json.dumps(CLS["bootstrap"], sort_keys=True),
+        args=_rate_table_cmd(list(RATE_RUNS)),
+    shell:
+        "hapsal robustness rate-sensitivity --params-json {params.cfg:q}"
+        " --rates {params.args[0]} --dirs {params.args[1]} --out {output.csv} > {log} 2>&1"
+
+
+# Not in `all`: WPB at the full 1 kHz (minutes of CPU; README gives the measured time).
+rule wpb_rate_1000:
+    input:
+        [
+            f"{d}/{n}"
+            for d in list(RATE_RUNS.values()) + ["results/hhi/rates/1000/WPB_rf"]
+            for n in ("metrics.json", "predictions.parquet")
+        ],
+    output:
+        csv="results/tables/rate_sensitivity_1000_hhi.csv",
+        md="results/tables/rate_sensitivity_1000_hhi.md",
+    log:
+        "results/logs/wpb_rate_1000.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=lambda w: json.dumps(CLS["bootstrap"], sort_keys=True),
+        args=_rate_table_cmd(list(RATE_RUNS) + ["1000"]),
+    shell:
+        "hapsal robustness rate-sensitivity --params-json {params.cfg:q}"
+        " --rates {params.args[0]} --dirs {params.args[1]} --out {output.csv} > {log} 2>&1"
+
+
+# Label-source ablation (twin only): features labelled by the twin's ground truth.
+rule features_truth_hhi:
+    input:
+        table=expand("results/hhi/torque/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
+        truth=expand("raw/hhi/{{subject}}/{trial}.truth.csv", trial=HHI_TRIALS),
+    output:
+        features="results/hhi/ablation_truth/features/{subject}.parquet",
+        prov="results/hhi/ablation_truth/features/{subject}.parquet.prov.json",
+    log:
+        "results/logs/features_truth_hhi/{subject}.log",
+    benchmark:
+        "results/benchmarks/features_truth_hhi/{subject}.tsv"
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=3000,
+        runtime=15,
+    params:
+        cfg=lambda w: section("features"),
+    shell:
+        "hapsal features --study hhi --params-json {params.cfg:q} --torque {input.table}"
+        " --segments {input.truth} --out {output.features} > {log} 2>&1"
+
+
+rule dataset_truth_hhi:
+    input:
+        expand(
+            "results/hhi/ablation_truth/features/{subject}.parquet",
+            subject=HHI_SIMULATED,
+        ),
+    output:
+        data="results/hhi/ablation_truth/dataset.parquet",
+        prov="results/hhi/ablation_truth/dataset.parquet.prov.json",
+    log:
+        "results/logs/dataset_truth_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=6000,
+        runtime=10,
+    params:
+        rate=f"--rate-hz {HHI_RATE}" if HHI_RATE else "",
+        source=config["hhi"]["sample_rate_hz"],
+    shell:
+        "hapsal dataset --inputs {input} --source-rate-hz {params.source} {params.rate}"
+        " --out {output.data} > {log} 2>&1"
+
+
+rule train_truth_hhi:
+    input:
+        "results/hhi/ablation_truth/dataset.parquet",
+    output:
+        run_files("results/hhi/ablation_truth/{fset}_rf"),
+    log:
+        "results/logs/train_truth_hhi/{fset}.log",
+    benchmark:
+        "results/benchmarks/train_truth_hhi/{fset}.tsv"
+    wildcard_constraints:
+        fset="|".join(FEATURE_SETS),
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    params:
+        cfg=lambda w: section("classification"),
+    shell:
+        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
+        " --feature-set {wildcards.fset} --model rf --n-jobs {threads}"
+        " --out-dir results/hhi/ablation_truth/{wildcards.fset}_rf > {log} 2>&1"
+
+
+ABLATION_DIRS = [
+    d
+    for s in ABLATION_SETS
+    for d in (
+        f"results/hhi/classification/{s}_rf",
+        f"results/hhi/ablation_truth/{s}_rf",
+    )
+]
+
+
+rule label_ablation_hhi:
+    input:
+        [
+            f"{d}/{n}"
+            for d in ABLATION_DIRS
+            for n in ("metrics.json", "predictions.parquet")
+        ],
+    output:
+        csv="results/tables/label_ablation_hhi.csv",
+        md="results/tables/label_ablation_hhi.md",
+    log:
+        "results/logs/label_ablation_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    params:
+        cfg=lambda w: json.dumps(CLS["bootstrap"], sort_keys=True),
+        labels=" ".join(["auto", "truth"] * len(ABLATION_SETS)),
+        dirs=" ".join(ABLATION_DIRS),
+    shell:
+        "hapsal robustness label-ablation --params-json {params.cfg:q}"
+        " --labels {params.labels} --dirs {params.dirs} --out {output.csv} > {log} 2>&1"

@@ -214,11 +214,69 @@ MCNEMAR_PAIRS = [
 ]
 
 
+# Chapter 2 robustness (beyond the paper): K repeated trial splits, the training-rate
+# curve and, for simulated dyads, the ground-truth label ablation.
+from hapsal.classification.repeated import repeated_trial_splits
+from hapsal.segmentation.auto import EXPECTED_HHI
+
+REPEATED = CLS["hhi"]["repeated_splits"]
+HHI_SPLITS = (
+    {
+        f"{i + 1:03d}": test
+        for i, test in enumerate(
+            repeated_trial_splits(
+                HHI_SCENARIO,
+                EXPECTED_HHI,
+                REPEATED["k"],
+                REPEATED["seed"],
+                REPEATED["scheme"],
+                REPEATED["n_test_trials"],
+            )
+        )
+    }
+    if REPEATED["k"]
+    else {}
+)
+SPLIT_RUNS = [(k, s) for k in HHI_SPLITS for s in FEATURE_SETS]
+
+
+def _rate_key(rate):
+    return f"{float(rate):g}"
+
+
+HHI_RATE_KEY = (
+    _rate_key(HHI_RATE) if HHI_RATE else _rate_key(config["hhi"]["sample_rate_hz"])
+)
+RATE_RUNS = {
+    _rate_key(r): (
+        "results/hhi/classification/WPB_rf"
+        if _rate_key(r) == HHI_RATE_KEY
+        else f"results/hhi/rates/{_rate_key(r)}/WPB_rf"
+    )
+    for r in CLS["hhi"]["rate_sensitivity_hz"]
+}
+ABLATION_SETS = CLS["hhi"]["label_ablation_feature_sets"] if HHI_SIMULATED else []
+
+
+def robustness_targets():
+    targets = []
+    if HHI_SPLITS:
+        targets += ["results/tables/repeated_splits_summary_hhi.csv"]
+    if RATE_RUNS:
+        targets += ["results/tables/rate_sensitivity_hhi.csv"]
+    if HHI_SPLITS and RATE_RUNS:
+        targets += _fig("fig2_repeated_splits") + _fig("fig2_rate_sensitivity")
+    if ABLATION_SETS:
+        targets += ["results/tables/label_ablation_hhi.csv"]
+    return targets
+
+
 def chapter2_targets():
     return [
         "results/tables/segmentation_agreement_hhi.csv",
         "results/tables/classification_hhi.csv",
         *chapter2_figures(),
+        *robustness_targets(),
     ]
 
 

@@ -62,6 +62,33 @@ rule figures_chapter2:
         " --out-dir results/figures > {log} 2>&1"
 
 
+rule figures_robustness_hhi:
+    input:
+        splits="results/tables/repeated_splits_hhi.csv",
+        default="results/tables/classification_hhi.csv",
+        rates="results/tables/rate_sensitivity_hhi.csv",
+    output:
+        report(
+            _fig("fig2_repeated_splits") + _fig("fig2_rate_sensitivity"),
+            caption="../report/classification.rst",
+            category="3. pHHI classification",
+        ),
+    log:
+        "results/logs/figures_robustness_hhi.log",
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=5,
+    params:
+        rate=HHI_RATE_KEY,
+    shell:
+        "hapsal robustness figures --splits {input.splits} --default-runs {input.default}"
+        " --rates {input.rates} --default-rate-hz {params.rate} --out-dir results/figures"
+        " > {log} 2>&1"
+
+
 rule figures_chapter3:
     input:
         confusion="results/hri/classification/WPB_rf/confusion.csv",

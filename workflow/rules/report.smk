@@ -9,6 +9,8 @@ rule paper_comparison:
             [
                 "results/tables/classification_hhi.csv",
                 "results/hhi/dataset.parquet.prov.json",
+                "results/tables/segmentation_agreement_hhi.csv",
+                *robustness_targets(),
             ]
             if stage_on("chapter2")
             else []

@@ -66,20 +66,45 @@ def figure_forward_selection(table: pd.DataFrame, stem: str | Path, marks: Seque
     save(fig, stem)
 
 
+BEHAVIOUR_NAMES = {"HT": "harmonious translation", "CT": "conflicting translation",
+                   "HR": "harmonious rotation", "CR": "conflicting rotation"}
+PARTNER_NAMES = {"E": "experimenter", "S": "subject"}
+
+
 def _shade(ax, segments: pd.DataFrame) -> None:
     for row in segments.itertuples():
         ax.axvspan(row.t_start, row.t_end, color=BEHAVIOUR_COLOURS.get(row.behaviour, "0.9"),
                    alpha=0.5, lw=0)
 
 
+def _wrench_legend(fig, partners: Sequence[str], styles: Sequence[str]) -> None:
+    """One legend for the whole figure: behaviour shading, axis colours, partner styles."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [Patch(color=BEHAVIOUR_COLOURS[b], alpha=0.5, label=f"{b}: {name}")
+               for b, name in BEHAVIOUR_NAMES.items()]
+    handles += [Line2D([], [], color="k", ls=st, lw=0.9, label=f"{K}: {PARTNER_NAMES.get(K, K)}")
+                for K, st in zip(partners, styles, strict=False)]
+    handles += [Line2D([], [], color=AXIS_COLOURS[a], lw=1.2, label=f"{a} axis") for a in AXES]
+    fig.legend(handles=handles, loc="upper center", ncol=5, fontsize=7, frameon=False)
+
+
 def figure_wrench_patterns(
     tables: Sequence[str | Path], segments: Sequence[str | Path], titles: Sequence[str],
     stem: str | Path, partners: Sequence[str] = ("E", "S"),
 ) -> None:
-    """Figure 2.5: F, tau^c, tau^m, tau per partner and tau_SUM, behaviour-shaded."""
-    rows = [("F", "F (N)"), ("tau_c", "τ^c (N·m)"), ("tau_m", "τ^m (N·m)"),
-            ("tau", "τ (N·m)"), ("tau_SUM", "τ_SUM (N·m)")]
-    fig, axes = plt.subplots(len(rows), len(tables), figsize=(5.0 * len(tables), 9.0),
+    """Figure 2.5: F, tau^c, tau^m, tau per partner and tau_SUM, behaviour-shaded.
+
+    Axis labels use the paper's notation (F, τ^c, τ^m, τ = τ^c + τ^m of eq. 2.1, τ_SUM =
+    τ_E + τ_S; object frame); one legend names the shading (HT, CT, HR, CR), the axis
+    colours and the partners' line styles.
+    """
+    rows = [("F", r"$F$ (N)"), ("tau_c", r"$\tau^c$ (N$\cdot$m)"),
+            ("tau_m", r"$\tau^m$ (N$\cdot$m)"), ("tau", r"$\tau = \tau^c + \tau^m$ (N$\cdot$m)"),
+            ("tau_SUM", r"$\tau_{SUM} = \tau_E + \tau_S$ (N$\cdot$m)")]
+    styles = ("-", "--")
+    fig, axes = plt.subplots(len(rows), len(tables), figsize=(5.0 * len(tables), 9.6),
                              sharex="col", squeeze=False)
     for col, (tpath, spath, title) in enumerate(zip(tables, segments, titles, strict=True)):
         t = pd.read_parquet(tpath)
@@ -90,18 +115,81 @@ def figure_wrench_patterns(
             _shade(ax, seg)
             if name == "tau_SUM":
                 for a in AXES:
-                    ax.plot(time, t[f"tau_SUM_{a}"], color=AXIS_COLOURS[a], lw=0.7, label=a)
+                    ax.plot(time, t[f"tau_SUM_{a}"], color=AXIS_COLOURS[a], lw=0.7)
             else:
-                for K, style in zip(partners, ("-", "--"), strict=False):
+                for K, style in zip(partners, styles, strict=False):
                     for a in AXES:
                         ax.plot(time, t[f"{name}_{K}_{a}"], style, color=AXIS_COLOURS[a],
-                                lw=0.7, label=f"{K} {a}")
+                                lw=0.7)
             ax.set_ylabel(ylabel)
             if r == 0:
                 ax.set_title(title)
-        axes[-1, col].set_xlabel("time (s)")
-    axes[0, 0].legend(ncol=2, fontsize=6, loc="upper left")
-    axes[-1, 0].legend(ncol=3, fontsize=6, loc="upper left")
+        axes[-1, col].set_xlabel("time $t$ (s)")
+    _wrench_legend(fig, partners, styles)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    save(fig, stem)
+
+
+FEATURE_SET_ORDER = ("FSB", "FPB", "TSB", "TPB", "WSB", "WPB")
+
+
+def figure_repeated_splits(table: pd.DataFrame, stem: str | Path,
+                           default_runs: pd.DataFrame | None = None) -> None:
+    """Accuracy and BER of every feature set over the K repeated trial splits.
+
+    One grey line per split joins its feature sets (the claims compare sets within a split);
+    boxes show the spread; the default split of the paper table is marked in red.
+    """
+    sets = [s for s in FEATURE_SET_ORDER if s in set(table["feature_set"])]
+    x = np.arange(len(sets))
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
+    k = table["split"].nunique()
+    for ax, (col, scale, label) in zip(
+            axes, (("accuracy", 100.0, "accuracy (%)"), ("ber", 1.0, "BER")), strict=True):
+        wide = table.pivot(index="split", columns="feature_set", values=col)[sets] * scale
+        for _, row in wide.iterrows():
+            ax.plot(x, row.to_numpy(), "-", color="0.75", lw=0.6, zorder=1)
+        ax.boxplot([wide[s].to_numpy() for s in sets], positions=x, widths=0.45,
+                   showfliers=False, zorder=2)
+        ax.scatter(np.repeat(x, len(wide)), wide.to_numpy().T.ravel(), s=8, color="tab:blue",
+                   zorder=3, label=f"one of K = {k} splits")
+        if default_runs is not None:
+            d = default_runs.set_index("run")
+            vals = [d.loc[f"{s}_rf", "accuracy_pct" if col == "accuracy" else "ber"]
+                    for s in sets]
+            ax.scatter(x, vals, marker="D", s=18, color="tab:red", zorder=4,
+                       label="default split (paper table)")
+        ax.set_xticks(x, sets)
+        ax.set_ylabel(label)
+        ax.set_xlabel("feature set (random forest)")
+    axes[0].legend(fontsize=7, loc="lower right")
+    fig.suptitle(f"Chapter 2 feature sets over {k} repeated trial splits")
+    fig.tight_layout()
+    save(fig, stem)
+
+
+def figure_rate_sensitivity(table: pd.DataFrame, stem: str | Path,
+                            default_rate_hz: float | None = None) -> None:
+    """WPB accuracy (95% subject-clustered bootstrap CI) and BER vs training rate."""
+    fig, ax = plt.subplots(figsize=(5.0, 3.2))
+    r = table["rate_hz"].to_numpy(float)
+    acc = table["accuracy_pct"].to_numpy(float)
+    err = np.vstack([acc - table["accuracy_pct_low"], table["accuracy_pct_high"] - acc])
+    ax.errorbar(r, acc, yerr=err, fmt="o-", ms=4, capsize=3, label="accuracy (95% CI)")
+    ax.set_xscale("log")
+    ax.set_xticks(r, [f"{v:g}" for v in r])
+    ax.minorticks_off()
+    ax.set_xlabel("training / test rate (Hz; features computed at 1 kHz)")
+    ax.set_ylabel("WPB accuracy (%)")
+    ax2 = ax.twinx()
+    ax2.plot(r, table["ber"], "s--", ms=3, color="tab:red", label="BER")
+    ax2.set_ylabel("BER")
+    if default_rate_hz:
+        ax.axvline(default_rate_hz, color="0.8", lw=0.8, zorder=0, label="default rate")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="lower left")
+    ax.set_title("Training-rate sensitivity (WPB, default split)")
     fig.tight_layout()
     save(fig, stem)
 

@@ -11,6 +11,8 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from hapsal.classification import claims
+
 ALPHA = 0.05
 
 
@@ -81,53 +83,130 @@ def hhi_section(ref: dict, tables: Path) -> list[str]:
         m = mcn[(mcn["a"] == a) & (mcn["b"] == b)]
         return float(m["pvalue"].iloc[0]) if len(m) else float("nan")
 
-    def beats(a, b):
-        p = mcnemar_p(f"{a}_rf", f"{b}_rf")
-        return acc[f"{a}_rf"] > acc[f"{b}_rf"] and p < ALPHA, p
+    def pair_results(claim):
+        res = [(a, b, mcnemar_p(f"{a}_rf", f"{b}_rf")) for a, b in claims.PAIRS[claim]]
+        return [claims.beats(acc[f"{a}_rf"], acc[f"{b}_rf"], p) for a, b, p in res], res
 
-    claims = []
-    res = [beats(a, b) for a, b in (("FPB", "FSB"), ("TPB", "TSB"), ("WPB", "WSB"))]
-    claims.append((
-        "Plane-based beats space-based (FPB>FSB, TPB>TSB, WPB>WSB)",
-        all(r[0] for r in res),
-        "each pair: higher accuracy and McNemar p < 0.05 on the same test samples; p = "
-        + ", ".join(f"{r[1]:.2g}" for r in res),
-    ))
-    res = [beats(a, b) for a, b in (("WSB", "FSB"), ("WSB", "TSB"), ("WPB", "FPB"),
-                                    ("WPB", "TPB"))]
-    claims.append((
-        "Wrench beats force-only and torque-only (WSB>FSB,TSB; WPB>FPB,TPB)",
-        all(r[0] for r in res),
-        "each pair: higher accuracy and McNemar p < 0.05; p = "
-        + ", ".join(f"{r[1]:.2g}" for r in res),
-    ))
+    rows = []  # (claim, verdict, evidence, key in the repeated-split claims table)
+    for claim, label in (("plane > space", "Plane-based beats space-based (FPB>FSB, TPB>TSB, "
+                          "WPB>WSB)"),
+                         ("wrench > single modality", "Wrench beats force-only and torque-only "
+                          "(WSB>FSB,TSB; WPB>FPB,TPB)")):
+        ok, res = pair_results(claim)
+        rows.append((label, all(ok), "each pair: higher accuracy and McNemar p < 0.05 on the "
+                     "same test samples; p = " + ", ".join(f"{p:.2g}" for *_, p in res),
+                     (claim, "all pairs")))
     conf = {}
     for s in ("FSB", "FPB", "WPB"):
         c = pd.read_csv(tables.parent / "hhi" / "classification" / f"{s}_rf" / "confusion.csv")
         c = c.set_index("true")
         conf[s] = 0.5 * (c.loc["HT", "HR"] + c.loc["HR", "HT"])
-    ok = all(conf[s] >= max(0.10, 2 * conf["WPB"]) for s in ("FSB", "FPB"))
-    claims.append((
-        "Force-only sets confuse HT and HR",
-        bool(ok),
+    rows.append((
+        "Force-only sets confuse HT and HR", claims.force_sets_confuse(conf),
         "mean HT↔HR confusion ≥ 10% and ≥ twice WPB's: FSB "
         f"{100 * conf['FSB']:.1f}%, FPB {100 * conf['FPB']:.1f}%, WPB {100 * conf['WPB']:.1f}%",
+        ("force-only sets confuse HT and HR", None),
     ))
     gap = abs(lm["accuracy_pct"] - acc["WPB_rf"])
-    claims.append((
+    rows.append((
         "L1O is close to the trial split (WPB)",
-        bool(gap <= 5.0),
+        claims.loso_close(lm["accuracy_pct"], acc["WPB_rf"]),
         f"|L1O − trial split| = {gap:.2f} points (rule: ≤ 5; paper: 2.33)",
+        ("L1O is close to the trial split (WPB)", None),
     ))
     top4 = list(mdi.sort_values("rank")["feature"][:4])
-    claims.append((
-        "Top four MDI features are torque features",
-        all("_tau" in f for f in top4),
+    rows.append((
+        "Top four MDI features are torque features", claims.top4_torque(top4),
         f"our top four: {', '.join(top4)}; paper: {', '.join(ref['mdi_top4'])}",
+        ("Top four MDI features are torque features", None),
     ))
-    lines += ["", "## Chapter 2: qualitative claims", "", "| claim | verdict | evidence |",
-              "|---|---|---|"]
-    lines += [f"| {c} | {_verdict(ok)} | {e} |" for c, ok, e in claims]
+    rep_path = tables / "repeated_splits_claims_hhi.csv"
+    rep = pd.read_csv(rep_path) if rep_path.exists() else None
+    lines += ["", "## Chapter 2: qualitative claims", "",
+              "Default split (the paper table) and K repeated trial splits (same rule in "
+              "every split; `results/tables/repeated_splits_claims_hhi.csv`).", "",
+              "| claim | default split | evidence | repeated splits |", "|---|---|---|---|"]
+    for label, ok, evidence, key in rows:
+        lines.append(f"| {label} | {_verdict(ok)} | {evidence} | {_repeated(rep, *key)} |")
+    if rep is not None:
+        lines += robustness_section(tables, rep)
+    return lines
+
+
+def _repeated(rep: pd.DataFrame | None, claim: str, criterion: str | None) -> str:
+    """'holds in x of K splits' for one claim, with the paired tests across splits."""
+    if rep is None:
+        return "—"
+    d = rep[rep["claim"] == claim]
+    if d.empty:
+        return "—"
+    rule = d[d["criterion"] == criterion] if criterion else d[d["verdict"] == "no test"]
+    head = rule.iloc[-1]
+    text = f"holds in {int(head['holds_in'])} of {int(head['k'])} splits"
+    tests = d[d["verdict"] != "no test"]
+    if len(tests):
+        text += "; corrected paired t-test across splits: " + ", ".join(
+            f"{r.criterion} {r.mean_diff_pct:+.1f} pts, p = {r.pvalue:.2g}"
+            if pd.notna(r.pvalue) else f"{r.criterion}: not testable"
+            for r in tests.itertuples())
+    return text
+
+
+def robustness_section(tables: Path, rep: pd.DataFrame) -> list[str]:
+    """Repeated splits, training rate and label source (beyond the paper)."""
+    lines = []
+    summary = pd.read_csv(tables / "repeated_splits_summary_hhi.csv")
+    cls = pd.read_csv(tables / "classification_hhi.csv").set_index("run")
+    runs = pd.read_csv(tables / "repeated_splits_hhi.csv", dtype={"split": str})
+    k = int(summary["k"].max())
+    n_test = len(str(runs["test_trials"].iloc[0]).split(","))
+    lines += ["", f"## Chapter 2: {k} repeated trial splits", "",
+              f"Each split holds out {n_test} trial(s) of every subject "
+              "(`classification.hhi.repeated_splits`; test trials per split in "
+              "`results/tables/repeated_splits_hhi.csv`). Mean ± SD and the 2.5–97.5 "
+              "percentile range over the splits; the default split is the paper table's.", "",
+              "| set | default acc. (%) | mean ± SD acc. (%) | 2.5–97.5% | default BER | "
+              "mean ± SD BER | 2.5–97.5% |", "|---|---|---|---|---|---|---|"]
+    for r in summary.itertuples():
+        d = cls.loc[f"{r.feature_set}_rf"]
+        lines.append(
+            f"| {r.feature_set} | {d['accuracy_pct']:.2f} | {100 * r.accuracy_mean:.2f} ± "
+            f"{100 * r.accuracy_sd:.2f} | [{100 * r.accuracy_p_low:.2f}, "
+            f"{100 * r.accuracy_p_high:.2f}] | {d['ber']:.3f} | {r.ber_mean:.3f} ± "
+            f"{r.ber_sd:.3f} | [{r.ber_p_low:.3f}, {r.ber_p_high:.3f}] |")
+    splits = runs.drop_duplicates("split")[["split", "test_trials"]]
+    lines += ["", "Test trials per split: " + "; ".join(
+        f"{r.split}: {r.test_trials.replace(',', ' ')}" for r in splits.itertuples()) + "."]
+    rates = tables / "rate_sensitivity_hhi.csv"
+    if rates.exists():
+        rt = pd.read_csv(rates)
+        lines += ["", "## Chapter 2: training-rate sensitivity (WPB, default split)", "",
+                  "| rate (Hz) | train / test samples | accuracy (%) | 95% CI | BER |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {r.rate_hz:g} | {r.n_train} / {r.n_test} | {r.accuracy_pct:.2f} | "
+                  f"[{r.accuracy_pct_low:.2f}, {r.accuracy_pct_high:.2f}] | {r.ber:.3f} |"
+                  for r in rt.itertuples()]
+    abl = tables / "label_ablation_hhi.csv"
+    if abl.exists():
+        ab = pd.read_csv(abl)
+        lines += ["", "## Chapter 2: label-source ablation (twin only)", "",
+                  "The same forests trained and tested on the twins' ground-truth segments "
+                  "instead of the automatic segmentation (default split; the default "
+                  "pipeline never uses the ground truth for labels).", "",
+                  "| set | labels | accuracy (%) | 95% CI | BER | recall HT / CT / HR / CR |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {r.feature_set} | {r.labels} | {r.accuracy_pct:.2f} | "
+                  f"[{r.accuracy_pct_low:.2f}, {r.accuracy_pct_high:.2f}] | {r.ber:.3f} | "
+                  + " / ".join(f"{getattr(r, f'recall_{c}'):.2f}" for c in
+                               ("HT", "CT", "HR", "CR")) + " |" for r in ab.itertuples()]
+    seg = tables / "segmentation_agreement_hhi.csv"
+    if seg.exists():
+        sg = pd.read_csv(seg).rename(columns={"class": "behaviour"})
+        lines += ["", "## Chapter 2: automatic segmentation vs the twins' ground truth", "",
+                  "| class | recall | precision |", "|---|---|---|"]
+        lines += [f"| {r.behaviour} | {r.recall:.3f} | {r.precision:.3f} |" for r in sg.itertuples()]
+        lines += ["", f"Frame accuracy (non-pause) {sg['accuracy'].iloc[0]:.3f}, Cohen's κ "
+                  f"{sg['kappa'].iloc[0]:.3f}."]
     return lines
 
 

@@ -74,3 +74,70 @@ def to_markdown(df: pd.DataFrame, floatfmt: str = ".4g") -> str:
     sep = "|" + "---|" * len(df.columns)
     body = ["| " + " | ".join(cell(v) for v in row) + " |" for row in df.itertuples(index=False)]
     return "\n".join([head, sep, *body]) + "\n"
+
+
+# ------------------------------------------------------------------ Chapter 2 robustness
+def split_runs_table(splits: Sequence[str], feature_sets: Sequence[str],
+                     dirs: Sequence[str | Path], test_trials: Sequence[str]) -> pd.DataFrame:
+    """One row per repeated split and feature set: ``split, test_trials, feature_set,
+    n_train, n_test, accuracy, ber`` (fractions), the per-class recalls ``recall_<c>``,
+    ``ht_hr_confusion`` (mean HT<->HR rate) and ``mdi_top4`` (";"-joined top four MDI
+    features when the run wrote ``mdi.csv``, else "").
+
+    ``splits``, ``feature_sets``, ``dirs`` and ``test_trials`` (comma-joined ids) are parallel
+    lists, one entry per run directory written by ``hapsal train-eval``.
+    """
+    from hapsal.classification.claims import ht_hr_confusion
+
+    rows = []
+    for split, fset, d, test in zip(splits, feature_sets, dirs, test_trials, strict=True):
+        m = _metrics(d)
+        mdi = Path(d) / "mdi.csv"
+        top4 = ";".join(pd.read_csv(mdi).sort_values("rank")["feature"][:4]) if mdi.exists() else ""
+        rows.append({"split": str(split), "test_trials": test, "feature_set": fset,
+                     "n_train": m["n_train"], "n_test": m["n_test"],
+                     "accuracy": m["accuracy"], "ber": m["ber"],
+                     **{f"recall_{c}": _nan(m["recall"][c]) for c in m["classes"]},
+                     "ht_hr_confusion": ht_hr_confusion(m["counts"], m["classes"]),
+                     "mdi_top4": top4})
+    return pd.DataFrame(rows)
+
+
+def _nan(x):
+    return float("nan") if x is None else x
+
+
+def rate_table(rates: Sequence[float], dirs: Sequence[str | Path],
+               ci: Sequence[dict]) -> pd.DataFrame:
+    """Training-rate sensitivity: one row per rate (Hz), sorted, with accuracy (%), BER, the
+    sample counts and the subject-clustered bootstrap CI of each run (``ci``, one dict per
+    run as returned by ``bootstrap_ci``)."""
+    rows = []
+    for rate, d, c in zip(rates, dirs, ci, strict=True):
+        m = _metrics(d)
+        rows.append({"rate_hz": float(rate), "feature_set": m["feature_set"],
+                     "n_train": m["n_train"], "n_test": m["n_test"],
+                     "accuracy_pct": 100.0 * m["accuracy"], "ber": m["ber"],
+                     "accuracy_pct_low": 100.0 * c["accuracy_low"],
+                     "accuracy_pct_high": 100.0 * c["accuracy_high"],
+                     "ber_low": c["ber_low"], "ber_high": c["ber_high"]})
+    return pd.DataFrame(rows).sort_values("rate_hz", kind="stable").reset_index(drop=True)
+
+
+def ablation_table(labels: Sequence[str], dirs: Sequence[str | Path],
+                   ci: Sequence[dict]) -> pd.DataFrame:
+    """Label-source ablation: one row per (feature set, label source) run with accuracy (%),
+    BER, their bootstrap CIs, per-class recall and sample counts; sorted by feature set."""
+    rows = []
+    for label, d, c in zip(labels, dirs, ci, strict=True):
+        m = _metrics(d)
+        rows.append({"feature_set": m["feature_set"], "labels": label,
+                     "n_train": m["n_train"], "n_test": m["n_test"],
+                     "n_subjects": c["n_subjects"],
+                     "accuracy_pct": 100.0 * m["accuracy"], "ber": m["ber"],
+                     "accuracy_pct_low": 100.0 * c["accuracy_low"],
+                     "accuracy_pct_high": 100.0 * c["accuracy_high"],
+                     "ber_low": c["ber_low"], "ber_high": c["ber_high"],
+                     **{f"recall_{k}": _nan(m["recall"][k]) for k in m["classes"]}})
+    return pd.DataFrame(rows).sort_values(["feature_set", "labels"], kind="stable",
+                                          ignore_index=True)

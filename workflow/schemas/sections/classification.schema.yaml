@@ -80,3 +80,23 @@ definitions:
         type: integer
         minimum: 1
         maximum: 30
+      repeated_splits:
+        description: "K repeated trial splits (hapsal.classification.repeated); k: 0 disables."
+        type: object
+        additionalProperties: false
+        required: [k, seed, scheme, n_test_trials]
+        properties:
+          k: {type: integer, minimum: 0}
+          seed: {type: integer, minimum: 0}
+          scheme: {enum: [one_repetition, trials]}
+          n_test_trials: {type: integer, minimum: 1}
+      rate_sensitivity_hz:
+        description: "WPB trained at these rates (Hz) on the default split."
+        type: array
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      label_ablation_feature_sets:
+        description: "Feature sets also trained/tested on the twins' ground-truth labels."
+        type: array
+        uniqueItems: true
+        items: {enum: [FSB, FPB, TSB, TPB, WSB, WPB]}
