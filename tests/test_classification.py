@@ -331,7 +331,10 @@ def test_config_section_is_valid_and_usable():
     hri_trials = [f"T{i:02d}" for i in range(1, 33)]
     assert len(split_trial_ids(hri_trials, cls["hri"]["test_trials"])[1]) == 8
     df = pd.DataFrame({"subject": "A", "trial": "T01", "x": range(100)})
-    assert len(decimate(df, 1000, cls["hhi"]["rate_hz"])) == 5
+    assert len(decimate(df, 1000, cls["hhi"]["rate_hz"])) == 3  # 25 Hz: rows 0, 40, 80
+    rs = cls["hhi"]["repeated_splits"]
+    assert rs["n_test_trials"] == 4 and rs["scheme"] == "one_repetition" and rs["k"] >= 1
+    assert cls["hhi"]["rate_hz"] in cls["hhi"]["rate_sensitivity_hz"]
     bad = {"classification": {**cls, "models": {**cls["models"], "rf": {"n_estimators": 0}}}}
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(bad, schema)

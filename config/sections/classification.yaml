@@ -27,14 +27,20 @@ classification:
     # the test set holds all four behaviours. A list of trial ids, or an integer k = every
     # k-th trial of the sorted ids (3 -> T03, T06, T09, T12).
     test_trials: [T04, T08, T10, T11]
-    rate_hz: 50                 # decimate 1 kHz features to this rate before training; null = full rate
+    # Decimate the 1 kHz features to this rate before training and testing; null = full rate.
+    # 25 Hz: WPB scored 92.10 / 92.02 / 92.36 / 92.18% at 25 / 50 / 100 / 250 Hz on the default
+    # split (results/tables/rate_sensitivity_hhi.csv; 95% CIs about +-1.4 points, all
+    # overlapping), and human force/torque is band-limited well below the 12.5 Hz Nyquist
+    # frequency of 25 Hz (the behaviours last seconds); each forest costs half of 50 Hz.
+    rate_hz: 25
     forward_max: 30             # forward selection over the first 1..forward_max MDI-ranked features
+    forward_chunk: 6            # subset sizes per job (one start-up each); 1 = one job per size (cluster)
     # Beyond the paper: how much the trial split moves the numbers. K splits drawn from a
     # scheme (hapsal.classification.repeated); one job per split x feature set, so a cluster
     # can run k: 100 (224 admissible splits with the default trial order). Cost per split:
     # README, "Chapter 2 robustness".
     repeated_splits:
-      k: 8
+      k: 4
       seed: 20240611
       scheme: one_repetition    # n_test_trials scenarios, one repetition each (the other trains); or 'trials'
       n_test_trials: 4          # the paper's 4 of 12 trials

@@ -9,7 +9,7 @@ hhi:
 classification:
   hhi:
     test_trials: [T02]
-    rate_hz: 50
+    rate_hz: 25
     forward_max: 3
     repeated_splits: {k: 2, seed: 1, scheme: trials, n_test_trials: 1}
     rate_sensitivity_hz: [25, 50]

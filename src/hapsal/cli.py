@@ -267,7 +267,12 @@ def cmd_dataset(args: argparse.Namespace) -> None:
 
 # ----------------------------------------------------------------------------- classify
 def cmd_train_eval(args: argparse.Namespace) -> None:
-    """Train one classifier on one feature set and evaluate it (2.4.2, 2.5)."""
+    """Train one classifier on one feature set and evaluate it (2.4.2, 2.5).
+
+    With ``--features-list`` and several ``--n-features``, one process fits one model per
+    subset size (forward selection in chunks: one read and one start-up for all of them);
+    ``--out-dir`` then contains ``{n}``. Each fit is the same as in a job of its own.
+    """
     import pickle
 
     import pandas as pd
@@ -284,11 +289,17 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
     study_cfg = cfg[args.study]
     classes = study_cfg["classes"]
     if args.features_list:
-        features = list(pd.read_csv(args.features_list)["feature"])[: args.n_features]
+        ranked = list(pd.read_csv(args.features_list)["feature"])
+        sizes = args.n_features or [None]
+        if len(sizes) > 1 and "{n}" not in args.out_dir:
+            raise CliError("--n-features has several sizes but --out-dir has no '{n}'. "
+                           "Fix: e.g. --out-dir results/hhi/forward/{n}.")
+        runs = [(ranked[:n], args.out_dir.replace("{n}", str(n))) for n in sizes]
     else:
-        features = feature_set(args.feature_set, partners=PARTNERS[args.study])
+        runs = [(feature_set(args.feature_set, partners=PARTNERS[args.study]), args.out_dir)]
+    used = list(dict.fromkeys(f for features, _ in runs for f in features))
     # Only the columns this run uses: one fold / split job reads a fraction of the table.
-    df = pd.read_parquet(args.dataset, columns=["subject", "trial", "time", "label", *features])
+    df = pd.read_parquet(args.dataset, columns=["subject", "trial", "time", "label", *used])
     if args.held_out:
         train, test = loso_split(df, args.held_out)
     else:
@@ -305,34 +316,35 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
             .sample(frac=cap / len(train), random_state=cfg["seed"])
             .sort_index()
         )
-    model = make_classifier(args.model, params, cfg["seed"])
-    model.fit(train[features].to_numpy(), train["label"].to_numpy())
-    y_pred = model.predict(test[features].to_numpy())
-    res = evaluate(test["label"].to_numpy(), y_pred, classes)
-    out = Path(args.out_dir)
-    preds = test[["subject", "trial", "time", "label"]].rename(columns={"label": "y_true"})
-    preds = preds.assign(y_pred=y_pred).reset_index(drop=True)
-    write_parquet(preds, out / "predictions.parquet")
-    summary = {
-        "study": args.study, "model": args.model,
-        "feature_set": args.feature_set, "features": features,
-        "held_out": args.held_out, "n_train": int(len(train)), "n_test": int(len(test)),
-        **{k: v for k, v in res.items() if k != "confusion"},
-    }
-    write_json(summary, out / "metrics.json")
-    conf = pd.DataFrame(res["confusion"], index=classes, columns=classes)
-    write_csv(conf.rename_axis("true").reset_index(), out / "confusion.csv")
-    if args.model == "rf":
-        write_csv(mdi_ranking(model, features), out / "mdi.csv")
-    if args.save_model:
-        from hapsal.hri.online import to_onnx_bytes
+    for features, out_dir in runs:
+        model = make_classifier(args.model, params, cfg["seed"])
+        model.fit(train[features].to_numpy(), train["label"].to_numpy())
+        y_pred = model.predict(test[features].to_numpy())
+        res = evaluate(test["label"].to_numpy(), y_pred, classes)
+        out = Path(out_dir)
+        preds = test[["subject", "trial", "time", "label"]].rename(columns={"label": "y_true"})
+        preds = preds.assign(y_pred=y_pred).reset_index(drop=True)
+        write_parquet(preds, out / "predictions.parquet")
+        summary = {
+            "study": args.study, "model": args.model,
+            "feature_set": args.feature_set, "features": features,
+            "held_out": args.held_out, "n_train": int(len(train)), "n_test": int(len(test)),
+            **{k: v for k, v in res.items() if k != "confusion"},
+        }
+        write_json(summary, out / "metrics.json")
+        conf = pd.DataFrame(res["confusion"], index=classes, columns=classes)
+        write_csv(conf.rename_axis("true").reset_index(), out / "confusion.csv")
+        if args.model == "rf":
+            write_csv(mdi_ranking(model, features), out / "mdi.csv")
+        if args.save_model:
+            from hapsal.hri.online import to_onnx_bytes
 
-        bundle = {"model": model, "features": features, "classes": classes,
-                  "onnx": to_onnx_bytes(model)}
-        with open(out / "model.pkl", "wb") as fh:
-            pickle.dump(bundle, fh, protocol=5)
-    for name in ("predictions.parquet", "metrics.json", "confusion.csv"):
-        write_provenance(out / name, [args.dataset], cfg, "train_eval")
+            bundle = {"model": model, "features": features, "classes": classes,
+                      "onnx": to_onnx_bytes(model)}
+            with open(out / "model.pkl", "wb") as fh:
+                pickle.dump(bundle, fh, protocol=5)
+        for name in ("predictions.parquet", "metrics.json", "confusion.csv"):
+            write_provenance(out / name, [args.dataset], cfg, "train_eval")
 
 
 def cmd_compare(args: argparse.Namespace) -> None:
@@ -479,7 +491,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--dataset", required=True)
     p.add_argument("--feature-set", default="WPB")
     p.add_argument("--features-list", default=None, help="ranked features CSV (mdi.csv)")
-    p.add_argument("--n-features", type=int, default=None)
+    p.add_argument("--n-features", type=int, nargs="+", default=None,
+                   help="subset size(s) of --features-list; several: --out-dir with {n}")
     p.add_argument("--model", choices=["rf", "svm", "mlp"], default="rf")
     p.add_argument("--held-out", default=None, help="subject left out (L1O)")
     p.add_argument("--test-trials", nargs="+", default=None,

@@ -98,28 +98,36 @@ rule loso_fold_hhi:
         " --n-jobs {threads} --out-dir results/hhi/loso/{wildcards.subject} > {log} 2>&1"
 
 
-rule forward_hhi:
-    input:
-        data="results/hhi/dataset.parquet",
-        ranking="results/hhi/classification/WPB_rf/mdi.csv",
-    output:
-        run_files("results/hhi/forward/{n}", extra=["mdi.csv"]),
-    log:
-        "results/logs/forward_hhi/{n}.log",
-    benchmark:
-        "results/benchmarks/forward_hhi/{n}.tsv"
-    conda:
-        "../envs/hapsal.yaml"
-    threads: 1
-    resources:
-        mem_mb=4000,
-        runtime=30,
-    params:
-        cfg=lambda w: section("classification"),
-    shell:
-        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input.data}"
-        " --features-list {input.ranking} --n-features {wildcards.n} --model rf"
-        " --n-jobs {threads} --out-dir results/hhi/forward/{wildcards.n} > {log} 2>&1"
+# Forward selection in chunks of `classification.hhi.forward_chunk` subset sizes: one job
+# (one start-up, one read) per chunk; chunk 1 gives one job per subset size.
+for _ns in FORWARD_CHUNKS:
+
+    rule:
+        name:
+            f"forward_hhi_{_ns[0]:02d}_{_ns[-1]:02d}"
+        input:
+            data="results/hhi/dataset.parquet",
+            ranking="results/hhi/classification/WPB_rf/mdi.csv",
+        output:
+            [f for n in _ns for f in run_files(f"results/hhi/forward/{n}", ["mdi.csv"])],
+        log:
+            f"results/logs/forward_hhi/{_ns[0]:02d}_{_ns[-1]:02d}.log",
+        benchmark:
+            f"results/benchmarks/forward_hhi/{_ns[0]:02d}_{_ns[-1]:02d}.tsv"
+        conda:
+            "../envs/hapsal.yaml"
+        threads: 1
+        resources:
+            mem_mb=4000,
+            runtime=30,
+        params:
+            cfg=lambda w: section("classification"),
+            ns=" ".join(str(n) for n in _ns),
+        shell:
+            "hapsal train-eval --study hhi --params-json {params.cfg:q}"
+            " --dataset {input.data} --features-list {input.ranking}"
+            " --n-features {params.ns} --model rf --n-jobs {threads}"
+            " --out-dir 'results/hhi/forward/{{n}}' > {log} 2>&1"
 
 
 rule compare_hhi:
@@ -361,24 +369,33 @@ rule wpb_rate_1000:
         " --rates {params.args[0]} --dirs {params.args[1]} --out {output.csv} > {log} 2>&1"
 
 
-# Label-source ablation (twin only): features labelled by the twin's ground truth.
+# Label-source ablation (twin only): features labelled by the twin's ground truth, all
+# simulated dyads in one job (about 1 s of CPU per dyad; one start-up instead of one each).
 rule features_truth_hhi:
     input:
-        table=expand("results/hhi/torque/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
-        truth=expand("raw/hhi/{{subject}}/{trial}.truth.csv", trial=HHI_TRIALS),
+        table=expand(
+            "results/hhi/torque/{subject}/{trial}.parquet",
+            subject=HHI_SIMULATED,
+            trial=HHI_TRIALS,
+        ),
+        truth=expand(
+            "raw/hhi/{subject}/{trial}.truth.csv",
+            subject=HHI_SIMULATED,
+            trial=HHI_TRIALS,
+        ),
     output:
-        features="results/hhi/ablation_truth/features/{subject}.parquet",
-        prov="results/hhi/ablation_truth/features/{subject}.parquet.prov.json",
+        features="results/hhi/ablation_truth/features.parquet",
+        prov="results/hhi/ablation_truth/features.parquet.prov.json",
     log:
-        "results/logs/features_truth_hhi/{subject}.log",
+        "results/logs/features_truth_hhi.log",
     benchmark:
-        "results/benchmarks/features_truth_hhi/{subject}.tsv"
+        "results/benchmarks/features_truth_hhi/all.tsv"
     conda:
         "../envs/hapsal.yaml"
     threads: 1
     resources:
-        mem_mb=3000,
-        runtime=15,
+        mem_mb=6000,
+        runtime=20,
     params:
         cfg=lambda w: section("features"),
     shell:
@@ -388,10 +405,7 @@ rule features_truth_hhi:
 
 rule dataset_truth_hhi:
     input:
-        expand(
-            "results/hhi/ablation_truth/features/{subject}.parquet",
-            subject=HHI_SIMULATED,
-        ),
+        "results/hhi/ablation_truth/features.parquet",
     output:
         data="results/hhi/ablation_truth/dataset.parquet",
         prov="results/hhi/ablation_truth/dataset.parquet.prov.json",

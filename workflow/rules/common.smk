@@ -184,6 +184,8 @@ CLS = config["classification"]
 FEATURE_SETS = ["FSB", "FPB", "TSB", "TPB", "WSB", "WPB"]
 ALT_MODELS = ["svm", "mlp"]
 FORWARD_N = list(range(1, CLS["hhi"]["forward_max"] + 1))
+_CHUNK = CLS["hhi"]["forward_chunk"]
+FORWARD_CHUNKS = [FORWARD_N[i : i + _CHUNK] for i in range(0, len(FORWARD_N), _CHUNK)]
 HHI_RATE = CLS["hhi"]["rate_hz"]  # null = full recording rate
 RUN_OUTPUTS = ["predictions.parquet", "metrics.json", "confusion.csv"]
 

@@ -236,7 +236,8 @@ def claim_table(runs: pd.DataFrame, pairs: pd.DataFrame, loso_pct: float | None 
     if loso_pct is not None:
         close = np.array([claims.loso_close(loso_pct, 100.0 * acc.loc[k, "WPB"]) for k in splits])
         rows.append(_test_row("L1O is close to the trial split (WPB)",
-                              f"|L1O {loso_pct:.2f}% - split| <= {claims.LOSO_TOLERANCE_PCT:g}",
+                              f"L1O {loso_pct:.2f}% within {claims.LOSO_TOLERANCE_PCT:g} "
+                              "points of the split's WPB",
                               close, None, ratio, alpha))
     top = runs[runs["feature_set"] == "WPB"].set_index("split").loc[splits, "mdi_top4"]
     torque = np.array([claims.top4_torque(str(v).split(";")) for v in top])

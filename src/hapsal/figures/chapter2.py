@@ -182,8 +182,17 @@ def figure_rate_sensitivity(table: pd.DataFrame, stem: str | Path,
     ax.set_xlabel("training / test rate (Hz; features computed at 1 kHz)")
     ax.set_ylabel("WPB accuracy (%)")
     ax2 = ax.twinx()
-    ax2.plot(r, table["ber"], "s--", ms=3, color="tab:red", label="BER")
+    ber = table["ber"].to_numpy(float)
+    ax2.plot(r, ber, "s--", ms=3, color="tab:red", label="BER")
     ax2.set_ylabel("BER")
+    # Same span on both axes (10 accuracy points = 0.10 BER, or more if the data need it)
+    # so that a flat curve looks flat.
+    lo, hi = float((acc - err[0]).min()), float((acc + err[1]).max())
+    span = max(10.0, hi - lo + 2.0, 100.0 * (ber.max() - ber.min()) + 2.0)
+    mid = 0.5 * (lo + hi)
+    ax.set_ylim(mid - span / 2, mid + span / 2)
+    bmid = 0.5 * (ber.min() + ber.max())
+    ax2.set_ylim(bmid - span / 200.0, bmid + span / 200.0)
     if default_rate_hz:
         ax.axvline(default_rate_hz, color="0.8", lw=0.8, zorder=0, label="default rate")
     h1, l1 = ax.get_legend_handles_labels()

@@ -111,7 +111,7 @@ def hhi_section(ref: dict, tables: Path) -> list[str]:
     rows.append((
         "L1O is close to the trial split (WPB)",
         claims.loso_close(lm["accuracy_pct"], acc["WPB_rf"]),
-        f"|L1O − trial split| = {gap:.2f} points (rule: ≤ 5; paper: 2.33)",
+        f"L1O − trial split = {gap:.2f} points in absolute value (rule: ≤ 5; paper: 2.33)",
         ("L1O is close to the trial split (WPB)", None),
     ))
     top4 = list(mdi.sort_values("rank")["feature"][:4])
@@ -204,7 +204,8 @@ def robustness_section(tables: Path, rep: pd.DataFrame) -> list[str]:
         sg = pd.read_csv(seg).rename(columns={"class": "behaviour"})
         lines += ["", "## Chapter 2: automatic segmentation vs the twins' ground truth", "",
                   "| class | recall | precision |", "|---|---|---|"]
-        lines += [f"| {r.behaviour} | {r.recall:.3f} | {r.precision:.3f} |" for r in sg.itertuples()]
+        lines += [f"| {r.behaviour} | {r.recall:.3f} | {r.precision:.3f} |"
+                  for r in sg.itertuples()]
         lines += ["", f"Frame accuracy (non-pause) {sg['accuracy'].iloc[0]:.3f}, Cohen's κ "
                   f"{sg['kappa'].iloc[0]:.3f}."]
     return lines

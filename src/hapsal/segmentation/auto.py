@@ -177,10 +177,18 @@ def _split_at_dips(mask: np.ndarray, speed: np.ndarray, ratio: float) -> np.ndar
     return mask & ~dip
 
 
-def _run_range(x: np.ndarray, ids: np.ndarray) -> np.ndarray:
-    """Per sample, max - min of ``x`` over the sample's run (``ids`` from ``_run_ids``)."""
-    g = pd.Series(x).groupby(ids)
-    return (g.transform("max") - g.transform("min")).to_numpy()
+def _run_range(x: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Per sample, max - min of ``x`` over the sample's True-run of ``mask`` (0 outside)."""
+    out = np.zeros(x.size)
+    if not mask.any():
+        return out
+    edge = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    length = np.flatnonzero(edge == -1) - np.flatnonzero(edge == 1)
+    xs = x[mask]
+    start = np.concatenate([[0], np.cumsum(length)[:-1]])
+    rng = np.maximum.reduceat(xs, start) - np.minimum.reduceat(xs, start)
+    out[mask] = np.repeat(rng, length)
+    return out
 
 
 def _grow_to_onset(core: np.ndarray, support: np.ndarray, moving: np.ndarray, pose: dict,
@@ -204,9 +212,8 @@ def _grow_to_onset(core: np.ndarray, support: np.ndarray, moving: np.ndarray, po
     after = idx > last_core[ids]
     settled = ~after | (moved == moved[np.clip(last_core[ids], 0, None)])
     grown = (ids > 0) & has_core[ids] & settled
-    ids_g = _run_ids(grown)
-    static = ((_run_range(pose["yaw"], ids_g) <= max_rot_rad)
-              & (np.hypot(_run_range(pose["y"], ids_g), _run_range(pose["z"], ids_g))
+    static = ((_run_range(pose["yaw"], grown) <= max_rot_rad)
+              & (np.hypot(_run_range(pose["y"], grown), _run_range(pose["z"], grown))
                  <= max_trans_m))
     return core | (grown & static)
 

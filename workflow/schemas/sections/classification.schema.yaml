@@ -80,6 +80,10 @@ definitions:
         type: integer
         minimum: 1
         maximum: 30
+      forward_chunk:
+        description: "Forward-selection subset sizes fitted per job (1 = one job per size)."
+        type: integer
+        minimum: 1
       repeated_splits:
         description: "K repeated trial splits (hapsal.classification.repeated); k: 0 disables."
         type: object
