@@ -311,11 +311,6 @@ rule train_rate_hhi:
         " --out-dir results/hhi/rates/{wildcards.rate}/WPB_rf > {log} 2>&1"
 
 
-def _rate_table_cmd(rates):
-    dirs = [RATE_RUNS.get(r, f"results/hhi/rates/{r}/WPB_rf") for r in rates]
-    return " ".join(rates), " ".join(dirs)
-
-
 rule rate_sensitivity_hhi:
     input:
         [
@@ -336,7 +331,7 @@ rule rate_sensitivity_hhi:
         runtime=5,
     params:
         cfg=lambda w: json.dumps(CLS["bootstrap"], sort_keys=True),
-        args=_rate_table_cmd(list(RATE_RUNS)),
+        args=rate_table_args(list(RATE_RUNS)),
     shell:
         "hapsal robustness rate-sensitivity --params-json {params.cfg:q}"
         " --rates {params.args[0]} --dirs {params.args[1]} --out {output.csv} > {log} 2>&1"
@@ -363,7 +358,7 @@ rule wpb_rate_1000:
         runtime=5,
     params:
         cfg=lambda w: json.dumps(CLS["bootstrap"], sort_keys=True),
-        args=_rate_table_cmd(list(RATE_RUNS) + ["1000"]),
+        args=rate_table_args(list(RATE_RUNS) + ["1000"]),
     shell:
         "hapsal robustness rate-sensitivity --params-json {params.cfg:q}"
         " --rates {params.args[0]} --dirs {params.args[1]} --out {output.csv} > {log} 2>&1"
@@ -448,16 +443,6 @@ rule train_truth_hhi:
         "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
         " --feature-set {wildcards.fset} --model rf --n-jobs {threads}"
         " --out-dir results/hhi/ablation_truth/{wildcards.fset}_rf > {log} 2>&1"
-
-
-ABLATION_DIRS = [
-    d
-    for s in ABLATION_SETS
-    for d in (
-        f"results/hhi/classification/{s}_rf",
-        f"results/hhi/ablation_truth/{s}_rf",
-    )
-]
 
 
 rule label_ablation_hhi:

@@ -258,6 +258,20 @@ RATE_RUNS = {
     for r in CLS["hhi"]["rate_sensitivity_hz"]
 }
 ABLATION_SETS = CLS["hhi"]["label_ablation_feature_sets"] if HHI_SIMULATED else []
+ABLATION_DIRS = [
+    d
+    for s in ABLATION_SETS
+    for d in (
+        f"results/hhi/classification/{s}_rf",
+        f"results/hhi/ablation_truth/{s}_rf",
+    )
+]
+
+
+def rate_table_args(rates):
+    """(rates, run dirs) of the rate-sensitivity table; the default rate is the WPB run."""
+    dirs = [RATE_RUNS.get(r, f"results/hhi/rates/{r}/WPB_rf") for r in rates]
+    return " ".join(rates), " ".join(dirs)
 
 
 def robustness_targets():
