@@ -420,9 +420,13 @@ def test_benchmark_tsv_round_trip(tmp_path):
 
 
 def _workflow_rules() -> set[str]:
-    rules = set()
-    for f in sorted((ROOT / "workflow" / "rules").glob("*.smk")):
-        rules |= set(re.findall(r"^rule (\w+):", f.read_text(), re.M))
+    """The workflow's rule names as Snakemake sees them (also rules named in a loop)."""
+    import subprocess
+
+    out = subprocess.run([sys.executable, "-m", "snakemake", "--list-rules"], cwd=ROOT,
+                         capture_output=True, text=True, check=True).stdout
+    rules = set(out.split())
+    assert {"all", "loso_fold_hhi"} <= rules, out
     return rules
 
 

@@ -42,8 +42,16 @@ PLAN = [("T01", "Sc4"), ("T02", "Sc5")]  # the tiny config's trial order
 NAMES = {"E": "a", "S": "b"}  # the other lab calls the sensors a and b
 CODES = {"HT": 1, "CT": 2, "HR": 3, "CR": 4}
 # Jobs that depend on the set of pHHI subjects (with Chapter 3 and the report off).
-AGGREGATES = {"dataset_hhi": 1, "train_rf_hhi": 6, "train_alt_hhi": 2, "forward_hhi": 3,
-              "compare_hhi": 1, "summarize_hhi": 1, "figures_chapter2": 1, "all": 1}
+# The twin-only label ablation's features and dataset (features_truth_hhi, dataset_truth_hhi)
+# and the segmentation agreement use the simulated dyads only, so they must not rerun;
+# the ablation table compares with the auto-label WPB/FPB runs, so it does.
+AGGREGATES = {"dataset_hhi": 1, "train_rf_hhi": 6, "train_alt_hhi": 2,
+              "forward_hhi_01_03": 1, "compare_hhi": 1, "summarize_hhi": 1,
+              "figures_chapter2": 1, "all": 1,
+              # Chapter 2 robustness (issue 10): K = 2 repeated splits x 6 sets, 25/50 Hz
+              "train_split_hhi": 12, "repeated_splits_hhi": 1, "figures_robustness_hhi": 1,
+              "dataset_rate_hhi": 1, "train_rate_hhi": 1, "rate_sensitivity_hhi": 1,
+              "label_ablation_hhi": 1}
 
 
 def _snakemake(cwd: Path, *args: str) -> subprocess.CompletedProcess:
@@ -167,14 +175,17 @@ def test_foreign_and_feature_level_subjects_run_next_to_simulated_ones(work):
         import pyarrow.parquet as pq
         meta = json.loads(pq.read_schema(r / "hhi/features/R01.parquet").metadata[b"hapsal"])
         assert meta == {"sample_rate_hz": {"T01": 120.0, "T02": 120.0}}
-        # The dataset thinned each trial from its own rate to 50 Hz.
+        # The dataset thinned each trial from its own rate to the training rate.
+        target = load_workflow_config(work / "config/config.yaml", (work / TEST_CONFIG,))[
+            "classification"]["hhi"]["rate_hz"]
+        assert 1000 % target != 0 or 120 % target != 0  # R01's ratio is not an integer
         data = pd.read_parquet(r / "hhi/dataset.parquet")
         feats = {s: pd.read_parquet(r / f"hhi/features/{s}.parquet") for s in ("S01", "R01")}
         for s, rate in (("S01", 1000), ("R01", 120)):
             n_in = feats[s].groupby("trial").size()
             n_out = data[data["subject"] == s].groupby("trial").size()
-            # One row per 50 Hz grid point k / 50 <= last row time (n - 1) / rate.
-            expected = (np.floor((n_in - 1) * 50 / rate + 1e-9) + 1).astype(int)
+            # One row per grid point k / target <= last row time (n - 1) / rate.
+            expected = (np.floor((n_in - 1) * target / rate + 1e-9) + 1).astype(int)
             assert (n_out == expected).all(), (s, n_in, n_out)
         # F01 has only plane-based metrics: in WPB runs, out of FSB/TSB/WSB (and said so).
         f01 = data[data["subject"] == "F01"]
