@@ -56,12 +56,17 @@ rule simulate_hri_validation:
 rule torque_hri:
     input:
         raw=lambda w: [raw_trial("hri", w.subject, t) for t in HRI_TRAIN_TRIALS],
+        spec=lambda w: import_files(w.subject, "hri", HRI_TRAIN_TRIALS),
     output:
         table=expand(
             "results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_TRAIN_TRIALS
         ),
         sidecar=expand(
             "results/hri/torque/{{subject}}/{trial}.json", trial=HRI_TRAIN_TRIALS
+        ),
+        prov=expand(
+            "results/hri/torque/{{subject}}/{trial}.parquet.prov.json",
+            trial=HRI_TRAIN_TRIALS,
         ),
     log:
         "results/logs/torque_hri/{subject}.log",
