@@ -338,7 +338,8 @@ rule rate_sensitivity_hhi:
 
 
 # Not in `all`: WPB at the full 1 kHz (minutes of CPU; README gives the measured time).
-rule wpb_rate_1000:
+# The same table as rate_sensitivity_hhi with the 1 kHz run added.
+use rule rate_sensitivity_hhi as wpb_rate_1000 with:
     input:
         [
             f"{d}/{n}"
@@ -350,18 +351,9 @@ rule wpb_rate_1000:
         md="results/tables/rate_sensitivity_1000_hhi.md",
     log:
         "results/logs/wpb_rate_1000.log",
-    conda:
-        "../envs/hapsal.yaml"
-    threads: 1
-    resources:
-        mem_mb=1000,
-        runtime=5,
     params:
         cfg=lambda w: json.dumps(CLS["bootstrap"], sort_keys=True),
         args=rate_table_args(list(RATE_RUNS) + ["1000"]),
-    shell:
-        "hapsal robustness rate-sensitivity --params-json {params.cfg:q}"
-        " --rates {params.args[0]} --dirs {params.args[1]} --out {output.csv} > {log} 2>&1"
 
 
 # Label-source ablation (twin only): features labelled by the twin's ground truth, all
