@@ -53,6 +53,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT / "src") not in sys.path:  # run from a checkout without `pip install -e`
     sys.path.insert(0, str(ROOT / "src"))
 
+from hapsal.classification.models import split_trials  # noqa: E402
+from hapsal.config import load_config  # noqa: E402
 from hapsal.features.metrics import (  # noqa: E402
     metrics_from_torque_table,
     online_plane_features,
@@ -311,9 +313,10 @@ def load_wpb_split(
     else:
         df = synthetic_wpb_dataset(40000, seed, partners)
         source = "synthetic"
-    trials = sorted(df["trial"].astype(str).unique())
-    test_ids = set(trials[test_every - 1 :: test_every]) or {trials[-1]}
-    is_test = df["trial"].astype(str).isin(test_ids).to_numpy()
+    # The library's trial split (what train-eval uses), not a copy of it.
+    df = df.reset_index(drop=True)
+    _, test_df = split_trials(df, test_every=test_every)
+    is_test = df.index.isin(test_df.index)
     tr = np.flatnonzero(~is_test)
     if max_train is not None and len(tr) > max_train:
         tr = np.sort(np.random.default_rng(seed).choice(tr, max_train, replace=False))
@@ -562,18 +565,6 @@ def print_stages(res: dict[str, Any], bench_dir: Path) -> None:
 
 
 # ============================================================== 4. scaling
-def load_config(path: Path) -> dict:
-    """The workflow config (``config/config.yaml``)."""
-    from hapsal.config import load_workflow_config
-
-    cfg = load_workflow_config(path)
-    for key in ("twin_hhi", "hhi", "io", "segmentation", "features", "classification"):
-        if key not in cfg:
-            raise ValueError(f"{path}: missing section '{key}'; the scaling benchmark runs "
-                             "the pHHI stages with the workflow's own config.")
-    return cfg
-
-
 def run_subject_stages(
     cfg: dict, subject: str, seed: int, trials: list[tuple[str, str]], workdir: Path
 ) -> tuple[dict[str, float], pd.DataFrame]:
@@ -856,7 +847,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
 
     if args.scaling:
         _header("4. Scaling with the number of subjects (6, 12, 24)")
-        cfg = load_config(args.config)
+        cfg = load_config([args.config])
         n_subj = max(2, args.scaling_subjects)
         seeds = [(f"B{i + 1:02d}", 9001 + i) for i in range(n_subj)]
         st, feats = bench_subject_stages(cfg, seeds, n_trials=4 if q else None)
@@ -880,7 +871,7 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
         if "scaling" in report:
             l1o = report["scaling"]["l1o"]
         else:  # the fit exponent only: fewer trees, scaled (section 4b)
-            cfg = load_config(args.config)
+            cfg = load_config([args.config])
             l1o = run_l1o(args, cfg, None, args.l1o_trees or 20)
         b = wb.fit_exponent_from_l1o(l1o)
         run_dir = args.run_dir or args.results.resolve().parent

@@ -180,7 +180,7 @@ def test_bench_l1o_tiny():
 
 
 def test_subject_stages_one_trial(tmp_path):
-    cfg = run.load_config(ROOT / "config" / "config.yaml")
+    cfg = run.load_config([ROOT / "config" / "config.yaml"])  # hapsal.config.load_config
     cfg["hhi"]["trial_order"] = ["Sc4", "Sc1"]  # 2 trials in total, 1 measured -> scale 2
     res, feats = run.bench_subject_stages(cfg, [("B01", 9001), ("B02", 9002)], n_trials=1,
                                           sizes=(6, 12))

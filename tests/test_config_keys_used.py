@@ -15,6 +15,7 @@ from __future__ import annotations
 import io
 import re
 import tokenize
+import typing
 from pathlib import Path
 
 import yaml
@@ -23,14 +24,9 @@ from hapsal.config import SECTIONS
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: Keys that no code reads, and why they are kept.
-ALLOWED = {
-    # Documents the plexiglass box of Section 3.1.1 ("informative only" in
-    # config/sections/twin_hri.yaml): the plant is the box's mass with a COM offset, its
-    # extent enters nothing. Reported to the lead (remove it or use it); removing it would
-    # change the config echoes in provenance.
-    "twin_hri.object.dims_m",
-}
+#: Keys that no code reads, each with the reason it is kept. Empty: every key is read
+#: (``twin_hri.object.dims_m``, the box's extent, entered no model and was removed).
+ALLOWED: set[str] = set()
 
 
 def _resolve(node: dict, root: dict) -> dict:
@@ -114,3 +110,26 @@ def test_every_schema_key_is_read_somewhere():
 
 def test_allow_list_holds_only_real_schema_keys():
     assert ALLOWED <= schema_leaf_keys()
+
+
+def test_walk_covers_every_model_field():
+    """The generated schemas' leaf keys are the models' leaf fields (the walk sees what the
+    typed config defines)."""
+    from pydantic import BaseModel
+
+    from hapsal.config_models import SECTION_MODELS, CoreConfig
+
+    def fields(model: type[BaseModel], prefix: str) -> set[str]:
+        out: set[str] = set()
+        for name, info in model.model_fields.items():
+            ann = info.annotation  # a model, or `Model | MISSING`; dict[str, Model] is a leaf
+            args = ann.__args__ if typing.get_origin(ann) is typing.Union else (ann,)
+            sub = [a for a in args if isinstance(a, type) and issubclass(a, BaseModel)]
+            path = f"{prefix}.{name}" if prefix else name
+            out |= fields(sub[0], path) if sub else {path}
+        return out
+
+    models = fields(CoreConfig, "")
+    for name in SECTIONS:
+        models |= fields(SECTION_MODELS[name], name)
+    assert models == schema_leaf_keys()

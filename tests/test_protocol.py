@@ -29,12 +29,13 @@ def test_table_3_1_and_validation_scenarios():
     assert set().union(*protocol.EXPECTED_HRI.values()) == set(protocol.HRI_BEHAVIOURS)
 
 
-def test_twin_hhi_config_scripts_expect_table_2_1():
-    """The pHHI twin's config still carries an ``expected`` column per scenario (read by
-    twin/hhi.py; to be replaced by hapsal.protocol there): it must not drift from Table 2.1."""
+def test_twin_hhi_config_holds_table_2_1_scripts_only():
+    """config/sections/twin_hhi.yaml holds the experimenter's script of each Table 2.1
+    scenario; the behaviours they are expected to produce live once, in
+    hapsal.protocol.EXPECTED_HHI (issue 14)."""
     cfg = yaml.safe_load((ROOT / "config/sections/twin_hhi.yaml").read_text())["twin_hhi"]
-    for sc, spec in cfg["scenarios"].items():
-        assert tuple(e for e in spec["expected"] if e != "-") == protocol.EXPECTED_HHI[sc]
+    assert set(cfg["scenarios"]) == set(protocol.EXPECTED_HHI)
+    assert all(set(spec) == {"experimenter"} for spec in cfg["scenarios"].values())
 
 
 def test_the_copies_are_gone():

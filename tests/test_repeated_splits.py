@@ -117,7 +117,9 @@ def test_corrected_paired_ttest_hand_computed_and_reduces_to_plain_ttest():
     assert np.isnan(corrected_paired_ttest([0.1], 0.5)["t"])
 
 
-def test_claim_table_counts_splits_by_the_default_rule():
+def _claim_inputs() -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Hand table: 3 splits; TPB loses to TSB in split 3, WPB > WSB has p = 0.2 in split 1,
+    every other pair p = 0.001."""
     sets = ["FSB", "FPB", "TSB", "TPB", "WSB", "WPB"]
     base = {"FSB": 0.6, "FPB": 0.7, "TSB": 0.5, "TPB": 0.65, "WSB": 0.75, "WPB": 0.9}
     rows = []
@@ -138,7 +140,12 @@ def test_claim_table_counts_splits_by_the_default_rule():
          # WPB > WSB not significant in split 1
          "pvalue": 0.2 if (k, a, b) == ("001", "WPB", "WSB") else 0.001}
         for k in ("001", "002", "003") for m in claims.PAIRS.values() for a, b in m])
-    out = claim_table(runs, pairs, loso_pct=86.5).set_index(["claim", "criterion"])
+    return runs, pairs
+
+
+def test_claim_table_counts_splits_by_the_default_rule():
+    runs, pairs = _claim_inputs()
+    out = claim_table(runs, pairs, loso_pct=86.5, alpha=0.05).set_index(["claim", "criterion"])
     assert out.loc[("plane > space", "FPB > FSB"), "holds_in"] == 3
     assert out.loc[("plane > space", "TPB > TSB"), "holds_in"] == 2
     assert out.loc[("plane > space", "WPB > WSB"), "holds_in"] == 2
@@ -152,6 +159,23 @@ def test_claim_table_counts_splits_by_the_default_rule():
     loso = out.xs("L1O is close to the trial split (WPB)")
     assert loso["holds_in"].iloc[0] == 2  # 90, 91, 92 % vs 86.5 %: within 5 points in two
     assert out.xs("Top four MDI features are torque features")["holds_in"].iloc[0] == 2
+
+
+@pytest.mark.parametrize(("alpha", "wpb_wsb", "plane_all", "fpb_fsb"), [
+    (0.05, 2, 1, 3),    # p = 0.2 in split 1 is not significant at 5%
+    (0.25, 3, 2, 3),    # ... but is at 25%: only TPB's loss in split 3 breaks "all pairs"
+    (0.001, 0, 0, 0),   # p = 0.001 is not below 0.001: no pair holds anywhere
+])
+def test_claim_verdicts_follow_statistics_alpha(alpha, wpb_wsb, plane_all, fpb_fsb):
+    """statistics.alpha is the level of the "A beats B" rule (hapsal.classification.claims)."""
+    runs, pairs = _claim_inputs()
+    out = claim_table(runs, pairs, 86.5, alpha).set_index(["claim", "criterion"])
+    assert out.loc[("plane > space", "WPB > WSB"), "holds_in"] == wpb_wsb
+    assert out.loc[("plane > space", "all pairs"), "holds_in"] == plane_all
+    assert out.loc[("plane > space", "FPB > FSB"), "holds_in"] == fpb_fsb
+    # the rules that use no p-value do not depend on alpha
+    conf = out.xs("force-only sets confuse HT and HR")
+    assert conf.loc[">= 10% and >= 2 x WPB (both sets)", "holds_in"] == 3
 
 
 # ---------------------------------------------------------------- tables and figures

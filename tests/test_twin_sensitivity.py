@@ -209,7 +209,7 @@ def test_variant_tables_apply_the_claim_rules() -> None:
     pairs = pd.DataFrame([{"split": "001", "a": a, "b": b, "accuracy_a": accs[a],
                            "accuracy_b": accs[b], "pvalue": 0.001}
                           for members in PAIRS.values() for a, b in members])
-    accuracy, claims = cs.variant_tables("001", runs, pairs, [0.80, 0.82])
+    accuracy, claims = cs.variant_tables("001", runs, pairs, [0.80, 0.82], alpha=0.05)
     assert accuracy.set_index("run").loc["L1O_WPB", "accuracy_pct"] == pytest.approx(81.0)
     assert accuracy.set_index("run").loc["WPB", "accuracy_pct"] == pytest.approx(90.0)
     c = claims.set_index(["claim", "criterion"])["holds"]

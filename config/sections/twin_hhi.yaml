@@ -78,18 +78,15 @@ twin_hhi:
 
   # Table 2.1. Experimenter tokens: '-' hold, 'T_<axis><sign>:<task key>' object-frame relative
   # translation by that distance, R_x+/- relative yaw, U lift, D put down.
-  # expected: anticipated behaviour for columns 2..6 (R_x+, T_z-, T_y+, R_x-, D of S).
+  # The behaviours each scenario is expected to produce are protocol facts, not settings:
+  # hapsal.protocol.EXPECTED_HHI (Table 2.1, stated once).
   scenarios:
-    Sc1: {experimenter: [U, R_x+, "-", D, "-", "-"], expected: [HR, CT, "-", "-", "-"]}
-    Sc2: {experimenter: [U, "-", "T_y+:d_red_m", "T_z+:d_black_m", R_x+, D],
-          expected: [CR, HT, HT, HR, "-"]}
-    Sc3: {experimenter: [U, R_x+, "T_z-:d_red_m", "T_y+:d_black_m", "-", D],
-          expected: [HR, HT, HT, CR, "-"]}
-    Sc4: {experimenter: [U, "-", "T_y+:d_red_m", "-", D, "-"], expected: [CR, HT, CT, "-", "-"]}
-    Sc5: {experimenter: [U, R_x+, "T_z-:d_red_m", "T_y+:d_black_m", R_x-, D],
-          expected: [HR, HT, HT, HR, "-"]}
-    Sc6: {experimenter: [U, "-", "T_y+:d_red_m", "T_z+:d_black_m", "-", D],
-          expected: [CR, HT, HT, CR, "-"]}
+    Sc1: {experimenter: [U, R_x+, "-", D, "-", "-"]}
+    Sc2: {experimenter: [U, "-", "T_y+:d_red_m", "T_z+:d_black_m", R_x+, D]}
+    Sc3: {experimenter: [U, R_x+, "T_z-:d_red_m", "T_y+:d_black_m", "-", D]}
+    Sc4: {experimenter: [U, "-", "T_y+:d_red_m", "-", D, "-"]}
+    Sc5: {experimenter: [U, R_x+, "T_z-:d_red_m", "T_y+:d_black_m", R_x-, D]}
+    Sc6: {experimenter: [U, "-", "T_y+:d_red_m", "T_z+:d_black_m", "-", D]}
 
   primitives:                   # nominal duration = (base + amplitude / speed) / speed_factor
     # assumed: a careful joint transport of a 3.1-kg box, 0.4 m in ~2.2 s (mean 0.18 m/s), a

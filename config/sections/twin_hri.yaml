@@ -14,7 +14,8 @@ twin_hri:
   object:
     mass_kg: 2.5                 # 3.1.1: 2.5 kg
     damping_Ns_m: 0.0            # optional viscous drag on the object (none: it is in the air)
-    dims_m: [0.30, 0.25, 0.10]   # plexiglass box 30 x 25 x 10 cm (3.1.1), informative only
+    # The plexiglass box is 30 x 25 x 10 cm (3.1.1); its extent enters no model (the plant
+    # translates the mass in the plane, the wrench is taken about the object-frame origin).
     # true COM minus the declared object-frame origin: a real box with a handle and sensor
     # flanges is never balanced exactly; it makes tau_SUM = com_offset x m (a - g) != 0.
     # Assumed: an imbalance of under a centimetre (not measured).

@@ -8,8 +8,11 @@ FILE ...``, like ``snakemake --configfile FILE``) are deep-merged over that defa
 Snakemake's own rule (:func:`merge_config`), so a partial file holding one key changes that
 key only.
 
-Validation: the JSON schemas in ``workflow/schemas/`` (``config.schema.yaml`` for the core
-keys, ``sections/<section>.schema.yaml`` per section) are the typed definition of every key.
+Validation: the typed models of :mod:`hapsal.config_models` define every key (type, bounds,
+allowed values, default, description); the JSON schemas in ``workflow/schemas/``
+(``config.schema.yaml`` for the core keys, ``sections/<section>.schema.yaml`` per section)
+are generated from them (``hapsal config schemas --write``; a test fails when they differ),
+so Snakemake and this module validate with the same files.
 :func:`validate_config` (whole config) and :func:`validate_section` (one section, e.g. a
 rule's ``--params-json``) check against them and fill the schemas' ``default`` values of
 optional keys left out (the jsonschema recipe ``snakemake.utils.validate`` uses, which there

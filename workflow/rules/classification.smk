@@ -309,12 +309,13 @@ rule repeated_splits_hhi:
         sets=" ".join(s for _, s in SPLIT_RUNS),
         dirs=" ".join(f"results/hhi/splits/{k}/{s}_rf" for k, s in SPLIT_RUNS),
         test=" ".join(",".join(HHI_SPLITS[k]) for k, _ in SPLIT_RUNS),
+        alpha=config["statistics"]["alpha"],
         out=lambda w, output: out_dir(output),
     shell:
         "hapsal robustness repeated-splits --params-json {params.cfg:q}"
         " --splits {params.splits} --feature-sets {params.sets} --dirs {params.dirs}"
-        " --test-trials {params.test} --loso {input.loso} --out-dir {params.out}"
-        " > {log} 2>&1"
+        " --test-trials {params.test} --loso {input.loso} --alpha {params.alpha}"
+        " --out-dir {params.out} > {log} 2>&1"
 
 
 rule dataset_rate_hhi:

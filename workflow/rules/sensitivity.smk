@@ -37,6 +37,7 @@ SENS_SECTIONS = [
     "features",
     "classification",
     "hhi",
+    "statistics",
 ]
 
 

@@ -2,7 +2,8 @@
 comparison (default split) and the repeated trial splits, so both apply the same rule.
 
 * plane > space, wrench > single modality: per pair "A beats B" = A's accuracy is higher and
-  McNemar's test on the same test samples gives p < ``ALPHA`` (:data:`PAIRS`, :func:`beats`);
+  McNemar's test on the same test samples gives p < ``alpha``, the config's
+  ``statistics.alpha`` (:data:`PAIRS`, :func:`beats`);
 * force-only sets confuse HT and HR: the mean HT<->HR confusion of FSB and of FPB is at least
   10% and at least twice WPB's (:func:`force_sets_confuse`);
 * L1O is close to the trial split: within 5 accuracy points (:func:`loso_close`);
@@ -15,6 +16,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+#: The shipped ``statistics.alpha``, only for callers that do not pass the configured level
+#: yet (report/comparison.py's Chapter 2 part); the pipeline passes ``statistics.alpha``.
 ALPHA = 0.05
 LOSO_TOLERANCE_PCT = 5.0
 HT_HR_MIN_CONFUSION = 0.10
@@ -28,7 +31,7 @@ PAIRS: dict[str, list[tuple[str, str]]] = {
 
 
 def beats(acc_a: float, acc_b: float, pvalue: float, alpha: float = ALPHA) -> bool:
-    """A beats B: higher accuracy and McNemar p < ``alpha``."""
+    """A beats B: higher accuracy and McNemar p < ``alpha`` (``statistics.alpha``)."""
     return bool(acc_a > acc_b and pvalue < alpha)
 
 

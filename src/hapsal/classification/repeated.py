@@ -197,8 +197,8 @@ def _test_row(claim: str, criterion: str, holds: np.ndarray, diff: np.ndarray | 
     return row
 
 
-def claim_table(runs: pd.DataFrame, pairs: pd.DataFrame, loso_pct: float | None = None,
-                alpha: float = claims.ALPHA) -> pd.DataFrame:
+def claim_table(runs: pd.DataFrame, pairs: pd.DataFrame, loso_pct: float | None,
+                alpha: float) -> pd.DataFrame:
     """Each Chapter 2 claim: in how many of the K splits it holds, by the rule of
     :mod:`hapsal.classification.claims`, plus a paired test across the splits.
 
@@ -206,7 +206,8 @@ def claim_table(runs: pd.DataFrame, pairs: pd.DataFrame, loso_pct: float | None 
     n_test, ht_hr_confusion, mdi_top4`` — ``mdi_top4`` ";"-joined, needed for WPB);
     ``pairs``: one row per split and pair (``split, a, b, accuracy_a, accuracy_b,
     pvalue`` = McNemar on that split's test samples); ``loso_pct``: the L1O mean accuracy
-    (%), or None to skip that claim.
+    (%), or None to skip that claim; ``alpha``: the significance level of the pair rule and
+    the paired test (config ``statistics.alpha``).
 
     Rows ``claim, criterion, holds_in, k, mean_diff_pct, t, df, pvalue, verdict``: one per
     pair (holds in a split when A beats B there; tested with the corrected resampled t-test

@@ -51,13 +51,15 @@ def loso_mean_pct(fold_accuracies: Sequence[float]) -> float:
 
 
 def variant_tables(variant: str, runs: pd.DataFrame, pairs: pd.DataFrame,
-                   fold_accuracies: Sequence[float]) -> tuple[pd.DataFrame, pd.DataFrame]:
+                   fold_accuracies: Sequence[float], alpha: float
+                   ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(accuracy, claims) of one variant.
 
     ``runs``: one row per feature set as :func:`hapsal.report.summarize.split_runs_table`
     writes it (``split`` = the variant); ``pairs``: McNemar's test of every claim pair on
     the variant's test samples (``split, a, b, accuracy_a, accuracy_b, pvalue``);
-    ``fold_accuracies``: the WPB L1O folds' accuracies (fractions).
+    ``fold_accuracies``: the WPB L1O folds' accuracies (fractions); ``alpha``: the
+    significance level of the claims (config ``statistics.alpha``).
 
     Returns ``accuracy`` (``variant, run, accuracy_pct``, runs of :data:`RUNS`) and
     ``claims`` (``variant, claim, criterion, holds``) with one row per rule row of
@@ -72,7 +74,7 @@ def variant_tables(variant: str, runs: pd.DataFrame, pairs: pd.DataFrame,
         raise ValueError(f"variant {variant}: feature set(s) {missing} missing from the runs.")
     accuracy = pd.DataFrame({"variant": str(variant), "run": list(RUNS),
                              "accuracy_pct": [100.0 * float(acc[r]) for r in RUNS[:-1]] + [loso]})
-    table = claim_table(runs, pairs, loso)
+    table = claim_table(runs, pairs, loso, alpha)
     # claim_table names the L1O value in its criterion; one text for every variant instead
     criterion = table["criterion"].where(
         ~table["claim"].str.startswith("L1O"),

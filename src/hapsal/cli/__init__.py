@@ -15,7 +15,8 @@ the rule's log.
 
 Layout: this module holds the shared helpers, ``build_parser`` and ``main``; one module per
 area registers its subcommands (``twins``, ``torque``, ``segmentation``, ``features``,
-``classification``, ``hri``, ``statistics``, ``figures``, ``report``, ``robustness``).
+``classification``, ``hri``, ``statistics``, ``figures``, ``report``, ``robustness``,
+``config``).
 """
 
 from __future__ import annotations
@@ -128,8 +129,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
 
     from hapsal.cli import classification, features, hri, segmentation, statistics, torque, twins
+    from hapsal.cli import config as config_cli
 
-    for area in (twins, torque, segmentation, features, classification, hri, statistics):
+    for area in (twins, torque, segmentation, features, classification, hri, statistics,
+                 config_cli):
         area.add_commands(sub)
 
     from hapsal.cli.figures import add_figure_commands

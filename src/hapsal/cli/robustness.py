@@ -56,6 +56,15 @@ def _split_pairs(runs, dirs):
     return pd.DataFrame(rows)
 
 
+def _alpha(value: float | None, what: str = "--alpha") -> float:
+    """``statistics.alpha``: ``value`` checked against the statistics schema, or the
+    configured one when None."""
+    from hapsal.config import params_section
+
+    data = {} if value is None else {"alpha": value}
+    return params_section("statistics", data, what=what)["alpha"]
+
+
 def _repeated_splits(args: argparse.Namespace) -> None:
     import pandas as pd
 
@@ -63,6 +72,7 @@ def _repeated_splits(args: argparse.Namespace) -> None:
     from hapsal.report.summarize import split_runs_table
 
     cfg = json.loads(args.params_json)
+    alpha = _alpha(args.alpha)
     runs = split_runs_table(args.splits, args.feature_sets, args.dirs, args.test_trials)
     pairs = _split_pairs(runs, args.dirs)
     loso = None
@@ -74,8 +84,9 @@ def _repeated_splits(args: argparse.Namespace) -> None:
     for name, df in (("repeated_splits_hhi", runs),
                      ("repeated_splits_summary_hhi", split_summary(runs)),
                      ("repeated_splits_pairs_hhi", pairs),
-                     ("repeated_splits_claims_hhi", claim_table(runs, pairs, loso))):
-        _write_table(df, out / f"{name}.csv", inputs, cfg, "repeated_splits")
+                     ("repeated_splits_claims_hhi", claim_table(runs, pairs, loso, alpha))):
+        _write_table(df, out / f"{name}.csv", inputs, {**cfg, "alpha": alpha},
+                     "repeated_splits")
 
 
 def _rate_sensitivity(args: argparse.Namespace) -> None:
@@ -120,6 +131,9 @@ def add_robustness_commands(sub) -> None:
     q.add_argument("--test-trials", nargs="+", required=True,
                    help="comma-joined test trials per run")
     q.add_argument("--loso", default=None, help="loso_hhi.csv (claim: L1O close to split)")
+    q.add_argument("--alpha", type=float, default=None,
+                   help="significance level of the claims (statistics.alpha; default: the "
+                        "config's)")
     q.add_argument("--out-dir", required=True)
     q.set_defaults(func=_repeated_splits)
 

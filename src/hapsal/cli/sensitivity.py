@@ -105,6 +105,7 @@ def run_chapter2(twin_cfg: dict, cfg: dict, subjects: list[tuple[str, int]],
 def _variant(args: argparse.Namespace) -> None:
     from hapsal.classification.sensitivity import variant_tables
     from hapsal.cli.robustness import _split_pairs
+    from hapsal.config import validate_section
     from hapsal.io.atomic import write_csv, write_json
     from hapsal.report.provenance import write_provenance
     from hapsal.report.summarize import split_runs_table
@@ -129,7 +130,8 @@ def _variant(args: argparse.Namespace) -> None:
         pairs = _split_pairs(runs, list(dirs["sets"].values()))
         folds = [json.loads((Path(d) / "metrics.json").read_text())["accuracy"]
                  for d in dirs["folds"].values()]
-    accuracy, claims = variant_tables(args.variant, runs, pairs, folds)
+    alpha = validate_section("statistics", cfg["statistics"], what="--config-json")["alpha"]
+    accuracy, claims = variant_tables(args.variant, runs, pairs, folds, alpha)
     out = Path(args.out_dir)
     write_json({"variant": args.variant, "values": values, "twin_hhi": twin},
                out / "twin_hhi.json")

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from hapsal.features.metrics import metrics_from_torque_table
+from hapsal.io.feature_tables import class_counts
 from hapsal.segmentation.auto import label_samples
 
 __all__ = ["labelled_block", "build_labelled_table"]
@@ -64,10 +65,7 @@ def build_labelled_table(trials: Iterable[tuple[pd.DataFrame, pd.DataFrame, dict
         raise ValueError(f"{where}: non-finite feature values. Fix: report this as a bug "
                          "(hapsal.features.metrics must never emit NaN/inf).")
     log.info("features: %d trial(s), %d sample(s) read, %d labelled sample(s) kept; rows per "
-             "class: %s", len(frames), n_samples, len(out), _class_counts(out["label"]))
+             "class: %s", len(frames), n_samples, len(out), class_counts(out["label"]))
     return out, rates
 
 
-def _class_counts(labels: pd.Series) -> str:
-    counts = labels.value_counts().sort_index()
-    return ", ".join(f"{k}={int(v)}" for k, v in counts.items()) or "none"

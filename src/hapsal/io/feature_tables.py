@@ -27,6 +27,7 @@ leave such subjects out and say so (:func:`subjects_with_features`).
 from __future__ import annotations
 
 import json
+import logging
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -35,6 +36,8 @@ import numpy as np
 import pandas as pd
 
 from hapsal.io.schema import input_error
+
+log = logging.getLogger(__name__)
 
 __all__ = [
     "FEATURE_SUFFIXES",
@@ -250,7 +253,16 @@ def import_feature_subject(
         frame.insert(0, "subject", subject)
         frames.append(frame)
         rates[trial] = rate
-    return pd.concat(frames, ignore_index=True), rates
+    out = pd.concat(frames, ignore_index=True)
+    log.info("import-features: subject %s: %d trial(s), %d labelled sample(s); rows per "
+             "class: %s", subject, len(frames), len(out), class_counts(out["label"]))
+    return out, rates
+
+
+def class_counts(labels: pd.Series) -> str:
+    """``"HT=12, HR=3"``: rows per class, sorted by class, for the stage log lines."""
+    counts = labels.value_counts().sort_index()
+    return ", ".join(f"{k}={int(v)}" for k, v in counts.items()) or "none"
 
 
 # ----------------------------------------------------------------------------- dataset side

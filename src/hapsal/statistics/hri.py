@@ -13,10 +13,14 @@ of each cell (the unit of analysis is the subject):
 
 from __future__ import annotations
 
+import logging
+
 import pandas as pd
 
 from hapsal.protocol import PAPER_CONDITIONS
 from hapsal.statistics.anova import analyse
+
+log = logging.getLogger(__name__)
 
 __all__ = ["PAPER_CONDITIONS", "TASK_METRICS", "subject_cells", "task_statistics"]
 
@@ -76,4 +80,7 @@ def task_statistics(tm: pd.DataFrame, metrics: list[str], alpha: float = 0.05,
     if set(cell["condition"]) - set(PAPER_CONDITIONS):
         extra = _family(cell, metrics, False, alpha, effsize, correction)
         out.update({f"{k}_oracle": v for k, v in extra.items()})
+    log.info("stats-hri: %d trial(s) -> %d subject x scenario x condition cell(s), %d "
+             "metric(s), %d table(s) (alpha %g)", len(tm), len(cell), len(metrics), len(out),
+             alpha)
     return out

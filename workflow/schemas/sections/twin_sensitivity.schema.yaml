@@ -1,36 +1,46 @@
-# JSON Schema (YAML) for config/sections/twin_sensitivity.yaml -- the twin sensitivity
-# analysis (hapsal.twin.sensitivity; README, "Twin sensitivity analysis").
-$schema: "https://json-schema.org/draft/2020-12/schema"
-description: "M pHHI twin variants drawn from documented parameter ranges (not in `all`)."
-type: object
-required: [twin_sensitivity]
-properties:
-  twin_sensitivity:
-    type: object
+# GENERATED from src/hapsal/config_models.py (TwinSensitivity) -- do not edit.
+# Regenerate: hapsal config schemas --write   (check: hapsal config schemas --check)
+$defs:
+  TwinSensitivity:
     additionalProperties: false
-    required: [m, seed, method, parameters]
     properties:
       m:
-        description: "Number of variants (method sobol runs n(d+2) <= m of them)."
-        type: integer
+        description: Number of variants (method sobol runs n(d+2) <= m of them).
         minimum: 1
-        default: 4
-      seed:
-        description: "Seed of the design (scipy.stats.qmc)."
         type: integer
-        minimum: 0
       method:
-        description: "lhs (Latin hypercube) or sobol (Saltelli design, Sobol indices)."
+        description: lhs (Latin hypercube) or sobol (Saltelli design, Sobol indices).
+        enum:
+        - lhs
+        - sobol
         type: string
-        enum: [lhs, sobol]
-        default: lhs
       parameters:
-        description: "Dotted twin_hhi key -> [lo, hi] range of the variant values."
-        type: object
+        description: Dotted twin_hhi key -> [lo, hi] range of the variant values.
         minProperties: 1
-        propertyNames: {pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*$"}
-        additionalProperties:
-          type: array
-          items: {type: number}
-          minItems: 2
-          maxItems: 2
+        patternProperties:
+          ^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$:
+            items:
+              type: number
+            maxItems: 2
+            minItems: 2
+            type: array
+        type: object
+      seed:
+        description: Seed of the design (scipy.stats.qmc).
+        minimum: 0
+        type: integer
+    required:
+    - m
+    - seed
+    - method
+    - parameters
+    type: object
+$schema: https://json-schema.org/draft/2020-12/schema
+description: M pHHI twin variants drawn from documented parameter ranges (not in `all`; hapsal.twin.sensitivity;
+  README, "Twin sensitivity analysis").
+properties:
+  twin_sensitivity:
+    $ref: '#/$defs/TwinSensitivity'
+required:
+- twin_sensitivity
+type: object
