@@ -1,4 +1,5 @@
-# hapsal workflow configuration (validated by workflow/schemas/config.schema.yaml).
+# hapsal workflow configuration (typed in src/hapsal/config_models.py; validated by the
+# schemas generated from it, workflow/schemas/config.schema.yaml and sections/).
 # Every stage reads only its own section, so changing e.g. `classification` re-runs no
 # simulation, torque or feature job.
 

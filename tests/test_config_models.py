@@ -146,3 +146,18 @@ def test_bad_alpha_on_the_claims_cli_is_one_line(tmp_path):
         "hapsal: error: --alpha: statistics.alpha: 1.5 is greater than or equal to the "
         "maximum of 1. Fix: correct `statistics.alpha` (allowed values: "
         "workflow/schemas/sections/statistics.schema.yaml).")
+
+
+def test_hand_written_schemas_refer_to_existing_generated_definitions():
+    """import.schema.yaml (a recorded subject's import.yaml) reuses io's definitions."""
+    import re
+
+    text = (SCHEMAS / "import.schema.yaml").read_text()
+    refs = re.findall(r'\$ref: "sections/io\.schema\.yaml#/([^"]+)"', text)
+    assert {"$defs/Unit", "$defs/Orientation", "$defs/IoSensor", "$defs/Checks"} <= set(refs)
+    io = yaml.safe_load((SCHEMAS / "sections/io.schema.yaml").read_text())
+    for ref in refs:
+        node = io
+        for part in ref.split("/"):
+            node = node[part]
+        assert node.get("type") == "object" or "enum" in node, ref

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import MISSING, BaseModel, ConfigDict, Field, StringConstraints
+from pydantic import MISSING, BaseModel, ConfigDict, Field, RootModel, StringConstraints
 
 from hapsal import protocol
 from hapsal.io import schema as io_schema
@@ -116,7 +116,12 @@ class CoreConfig(Open):
 Policy = Literal["error", "warn", "off"]
 HhiColumn = _lit(io_schema.required_columns("hhi"))
 HriColumn = _lit(io_schema.required_columns("hri"))
-Unit = _lit(io_schema.UNIT_TABLE)
+
+
+class Unit(RootModel[_lit(io_schema.UNIT_TABLE)]):
+    """Declared unit of a raw column (hapsal.io.schema.UNIT_TABLE); a named definition, as
+    workflow/schemas/import.schema.yaml refers to it."""
+
 RecordedName = NonEmptyStr
 
 

@@ -31,12 +31,12 @@ properties:
   units:
     description: "canonical column -> declared unit (sidecar units win)"
     type: object
-    additionalProperties: {$ref: "sections/io.schema.yaml#/definitions/unit"}
-  orientation: {$ref: "sections/io.schema.yaml#/definitions/orientation"}
+    additionalProperties: {$ref: "sections/io.schema.yaml#/$defs/Unit"}
+  orientation: {$ref: "sections/io.schema.yaml#/$defs/Orientation"}
   sensors:
     description: "per partner: geometry used where a sidecar has none, and calibration"
     type: object
-    additionalProperties: {$ref: "sections/io.schema.yaml#/definitions/sensor"}
+    additionalProperties: {$ref: "sections/io.schema.yaml#/$defs/IoSensor"}
   scenarios:
     description: "trial (file stem) -> scenario; with it a trial needs no sidecar"
     type: object
@@ -46,7 +46,7 @@ properties:
     enum: [error, interpolate]
   max_gap_samples: {type: integer, minimum: 0}
   rate_tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5}
-  checks: {$ref: "sections/io.schema.yaml#/definitions/checks"}
+  checks: {$ref: "sections/io.schema.yaml#/$defs/Checks"}
   features:
     description: "source: features subjects only: layout of the per-trial feature tables"
     type: object

@@ -267,33 +267,37 @@ $defs:
         - 'off'
         type: string
     type: object
+  Unit:
+    description: Declared unit of a raw column (hapsal.io.schema.UNIT_TABLE); a named definition, as workflow/schemas/import.schema.yaml
+      refers to it.
+    enum:
+    - s
+    - ms
+    - us
+    - N
+    - mN
+    - kN
+    - N*m
+    - N·m
+    - N.m
+    - Nm
+    - mN*m
+    - mNm
+    - N*mm
+    - Nmm
+    - m
+    - cm
+    - mm
+    - rad
+    - mrad
+    - deg
+    type: string
   Units:
     additionalProperties: false
     properties:
       hhi:
         additionalProperties:
-          enum:
-          - s
-          - ms
-          - us
-          - N
-          - mN
-          - kN
-          - N*m
-          - N·m
-          - N.m
-          - Nm
-          - mN*m
-          - mNm
-          - N*mm
-          - Nmm
-          - m
-          - cm
-          - mm
-          - rad
-          - mrad
-          - deg
-          type: string
+          $ref: '#/$defs/Unit'
         propertyNames:
           enum:
           - time
@@ -318,28 +322,7 @@ $defs:
         type: object
       hri:
         additionalProperties:
-          enum:
-          - s
-          - ms
-          - us
-          - N
-          - mN
-          - kN
-          - N*m
-          - N·m
-          - N.m
-          - Nm
-          - mN*m
-          - mNm
-          - N*mm
-          - Nmm
-          - m
-          - cm
-          - mm
-          - rad
-          - mrad
-          - deg
-          type: string
+          $ref: '#/$defs/Unit'
         propertyNames:
           enum:
           - time
