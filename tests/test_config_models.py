@@ -34,6 +34,13 @@ def _configs() -> dict[str, dict]:
 
 
 # ------------------------------------------------------------------ generated == committed
+def test_one_model_per_section():
+    from hapsal.config import OPTIONAL_SECTIONS, core_keys
+
+    assert set(SECTION_MODELS) == set(SECTIONS) | set(OPTIONAL_SECTIONS)
+    assert set(core_keys()) == set(CoreConfig.model_fields)
+
+
 def test_committed_schemas_are_what_the_models_generate():
     """Editing a model without `hapsal config schemas --write`, or a schema by hand, fails."""
     assert stale_schemas(SCHEMAS) == []
