@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from hapsal.config import ConfigError, validate_section
 from hapsal.torque.summation import torque_table
 from hapsal.twin import hhi
 from hapsal.twin.minjerk import minimum_jerk, mj_scalar
@@ -41,7 +42,8 @@ def _object_frame(trial: hhi.SimulatedTrial, k: str) -> tuple[np.ndarray, np.nda
 def _with_scenario(cfg: dict, experimenter: list, subject: list,
                    mode: str = "subject_yields") -> dict:
     c = copy.deepcopy(cfg)
-    c["scenarios"]["Test"] = {"experimenter": experimenter, "expected": []}
+    # a scenario of one's own: Sc1's entry (whatever keys the schema gives it) with a new script
+    c["scenarios"]["Test"] = {**c["scenarios"]["Sc1"], "experimenter": experimenter}
     c["task"]["subject_script"] = subject
     return _with_mode(c, mode)
 
@@ -92,12 +94,28 @@ def test_euler_xyz_matches_scipy():
     assert np.allclose(euler_xyz_from_matrix(R), ref, atol=1e-9)
 
 
-def test_expected_behaviours_table_2_1(cfg):
-    assert hhi.expected_behaviours("Sc4", cfg) == ["CR", "HT", "CT"]
+def test_expected_behaviours_table_2_1():
+    assert hhi.expected_behaviours("Sc4") == ["CR", "HT", "CT"]
     assert hhi.expected_behaviours("Sc1") == ["HR", "CT"]
-    assert hhi.expected_behaviours("Sc5", cfg) == ["HR", "HT", "HT", "HR"]
+    assert hhi.expected_behaviours("Sc5") == ["HR", "HT", "HT", "HR"]
     with pytest.raises(ValueError, match="Sc9"):
-        hhi.expected_behaviours("Sc9", cfg)
+        hhi.expected_behaviours("Sc9")
+
+
+def test_sidecar_expected_behaviours_come_from_table_2_1_not_the_config(cfg, dyad):
+    """The twin reads Table 2.1 from hapsal.protocol only: a config whose scenarios carry
+    no (or a wrong) ``expected`` column gives the same sidecar; a scenario of one's own
+    anticipates nothing."""
+    c = _with_scenario(cfg, ["U", "D"], ["U", "D"])
+    c["settle_after_end_s"] = 0.2
+    for spec in c["scenarios"].values():
+        spec.pop("expected", None)
+    c["scenarios"]["Sc4"] = {"experimenter": ["U", "D"]}  # short script, Table 2.1 name
+    c["scenarios"]["Sc4"]["expected"] = ["HT"]  # a wrong column is ignored
+    assert hhi.simulate_trial(c, dyad, "Sc4", "t", "s", 1).meta["twin"][
+        "expected_behaviours"] == ["CR", "HT", "CT"]
+    assert hhi.simulate_trial(c, dyad, "Test", "t", "s", 1).meta["twin"][
+        "expected_behaviours"] == []
 
 
 def test_dyad_draws_pure_and_seed_dependent(cfg):
@@ -184,7 +202,9 @@ def test_harmonious_sc5_reaches_targets(cfg, sc5):
 
 def test_table_layout_and_truth_within_trial(cfg, sc5):
     d = sc5.data
-    assert tuple(d.columns) == hhi.COLUMNS
+    assert list(d.columns) == ["time", *[f"{k}_{a}" for k in "ES" for a in (
+        "Fx", "Fy", "Fz", "Tx", "Ty", "Tz")], "pos_x", "pos_y", "pos_z", "rot_x", "rot_y",
+        "rot_z"]
     assert all(d[c].dtype == np.float64 for c in d.columns)
     assert d["time"].iloc[0] == 0.0 and np.allclose(np.diff(d["time"]), 1e-3)
     assert sc5.meta["sample_rate_hz"] == 1000 and sc5.meta["beeps_s"] == [0.0, 5.0]
@@ -238,13 +258,117 @@ def test_simulate_subject_uses_trial_seeds(cfg):
 def test_bad_inputs_raise_value_error(cfg, dyad):
     with pytest.raises(ValueError, match="Sc7"):
         hhi.simulate_trial(cfg, dyad, "Sc7", "t", "s", 1)
-    bad = _with_scenario(cfg, ["U", "T_q+:d_red_m", "D"], ["U", "D"])
-    with pytest.raises(ValueError, match="T_q"):
-        hhi.simulate_trial(bad, dyad, "Test", "t", "s", 1)
     bad = copy.deepcopy(cfg)
     del bad["table"]["stiffness_n_per_m"]
-    with pytest.raises(ValueError, match="table.stiffness_n_per_m"):
-        hhi.simulate_trial(bad, dyad, "Sc5", "t", "s", 1)
+    # simulate_subject validates its section: the one-line error of the schema
+    with pytest.raises(ConfigError, match=r"^simulate_subject: twin_hhi\.table\b.*"
+                                          r"stiffness_n_per_m.*Fix: [^\n]*$"):
+        hhi.simulate_subject(bad, "s", 1, [("t", "Sc5")])
+
+
+def _one_line_error(cfg: dict, key: str, edit) -> str:
+    """The validator's error for ``cfg`` changed by ``edit``: one line naming ``key``
+    (``twin_hhi.<key>``) with a fix."""
+    bad = copy.deepcopy(cfg)
+    edit(bad)
+    with pytest.raises(ConfigError) as err:
+        validate_section("twin_hhi", bad, what="twin_hhi section")
+    msg = str(err.value)
+    assert "\n" not in msg and f"twin_hhi.{key}" in msg and "Fix:" in msg, msg
+    return msg
+
+
+@pytest.mark.parametrize(("key", "edit"), [
+    # checks the twin did in code before (``_num``/``_vec``/``_draw_spec``/token parser);
+    # now the schema's, so they fail in the validator before any simulation
+    ("scenarios.Test.experimenter", lambda c: c["scenarios"].update(
+        Test={**c["scenarios"]["Sc1"], "experimenter": ["U", "T_q+:d_red_m", "D"]})),
+    ("scenarios.Sc1.experimenter", lambda c: c["scenarios"]["Sc1"].update(
+        experimenter=["U", "R_x+", "-"])),  # no put-down D
+    ("task.subject_script", lambda c: c["task"].update(subject_script=["U", "R_y+", "D"])),
+    ("table", lambda c: c["table"].pop("stiffness_n_per_m")),
+    ("sample_rate_hz", lambda c: c.update(sample_rate_hz=50)),
+    ("physics_substeps", lambda c: c.update(physics_substeps=0)),
+    ("max_duration_s", lambda c: c.update(max_duration_s=0.5)),
+    ("object.size_m", lambda c: c["object"].update(size_m=[0.1, 0.0, 0.3])),
+    ("object.grip_m.E", lambda c: c["object"]["grip_m"].update(E=[0.0, 0.2])),
+    ("object.sensor_outboard_fraction", lambda c: c["object"].update(
+        sensor_outboard_fraction=1.2)),
+    ("sensors.S.rotation_sensor_to_object", lambda c: c["sensors"]["S"].update(
+        rotation_sensor_to_object=[[1, 0, 0], [0, 1, 0]])),
+    ("beeps_s", lambda c: c.update(beeps_s=[0.0])),
+    ("agents.max_force_n", lambda c: c["agents"].update(max_force_n="forty")),
+    ("agents.max_force_n", lambda c: c["agents"].update(max_force_n=True)),
+    ("agents.quiet_filter_s", lambda c: c["agents"].update(quiet_filter_s=0.0)),
+    ("agents.tremor_cutoff_hz", lambda c: c["agents"].update(tremor_cutoff_hz=0.0)),
+    ("task.lift_height_m", lambda c: c["task"].update(lift_height_m=float("nan"))),
+    ("camera.rate_hz", lambda c: c["camera"].update(rate_hz=0)),
+    ("dyad.amplitude_cv", lambda c: c["dyad"].update(amplitude_cv=0.5)),
+    ("dyad.subject.yield_time_s.sd", lambda c: c["dyad"]["subject"]["yield_time_s"].update(
+        sd=-0.1)),
+    ("dyad.subject", lambda c: c["dyad"]["subject"].pop("yield_time_s")),
+    ("dyad.experimenter.reaction_time_s", lambda c: c["dyad"]["experimenter"][
+        "reaction_time_s"].pop("max")),
+    ("internal_force.time_constant_s", lambda c: c["internal_force"].update(
+        time_constant_s=0.0)),
+    ("conflict.draw_per", lambda c: c["conflict"].update(draw_per="week")),
+    ("conflict.resolution_probabilities", lambda c: c["conflict"].update(
+        resolution_probabilities={"subject_yields": 1.0})),
+    ("conflict.resolution_probabilities.compromise", lambda c: c["conflict"][
+        "resolution_probabilities"].update(compromise=-0.5)),
+    ("conflict.compromise_fraction", lambda c: c["conflict"].update(compromise_fraction=1.5)),
+    ("conflict.hold_decay_time_s", lambda c: c["conflict"].update(hold_decay_time_s=0.0)),
+    ("truth.decimation_s", lambda c: c["truth"].update(decimation_s=0.0)),
+])
+def test_invalid_values_fail_in_the_validator(cfg, key, edit):
+    _one_line_error(cfg, key, edit)
+
+
+@pytest.mark.parametrize(("match", "edit"), [
+    # cross-field rules the schema cannot state stay in the twin, each one line with a fix
+    (r"'dyad\.subject\.yield_time_s': min 3 > max 1\. Fix:",
+     lambda c: c["dyad"]["subject"]["yield_time_s"].update(min=3.0, max=1.0)),
+    (r"'beeps_s' = \[5\.0, 5\.0\].*Fix:", lambda c: c.update(beeps_s=[5.0, 5.0])),
+    (r"'sensors\.E\.rotation_sensor_to_object' is not a proper rotation\. Fix:",
+     lambda c: c["sensors"]["E"].update(rotation_sensor_to_object=[[1, 0, 0], [0, 1, 0],
+                                                                   [0, 0, -1]])),
+    (r"'object\.grip_m': E and S grip at the same point\. Fix:",
+     lambda c: c["object"]["grip_m"].update(S=list(c["object"]["grip_m"]["E"]))),
+    (r"scenarios\.Sc1\.experimenter: unknown world target 'green'\. Fix: use red or black",
+     lambda c: c["scenarios"]["Sc1"].update(experimenter=["U", "T_y+@green", "D"])),
+    (r"task\.subject_script: 'task\.d_far_m' is None, not a distance >= 0\. Fix:",
+     lambda c: c["task"].update(subject_script=["U", "T_y+:d_far_m", "D"])),
+    (r"'task\.subject_script' is \[.*not a distance >= 0\. Fix:",
+     lambda c: c["task"].update(subject_script=["U", "T_y+:subject_script", "D"])),
+    (r"'conflict\.resolution_probabilities' sum to 0\.9\. Fix:",
+     lambda c: c["conflict"].update(resolution_probabilities={
+         "subject_yields": 0.5, "compromise": 0.2, "hold_weakens": 0.2})),
+])
+def test_cross_field_rules_stay_in_the_twin(cfg, dyad, match, edit):
+    bad = copy.deepcopy(cfg)
+    edit(bad)
+    validate_section("twin_hhi", bad)  # the schema accepts it ...
+    bad["max_duration_s"] = 1.0  # (fail fast if it did not raise)
+    with pytest.raises(ValueError, match=match) as err:  # ... the twin does not
+        hhi.simulate_subject(bad, "s", 3, [("t", "Sc1")])
+    assert "\n" not in str(err.value)
+
+
+def test_cli_rejects_an_invalid_section_before_simulating(cfg, tmp_path, capsys):
+    """``hapsal simulate-hhi --params-json`` (the rule's and the twin-sensitivity variant's
+    path) validates the section: one line on stderr, exit 2, nothing written."""
+    from hapsal.cli import main
+    from hapsal.twin.sensitivity import variant_config
+
+    bad = variant_config(cfg, {"agents.subject.follow_stiffness_factor": 1.5})
+    with pytest.raises(SystemExit) as ex:
+        main(["simulate-hhi", "--params-json", json.dumps(bad), "--subject", "s",
+              "--seed", "1", "--trials", "T01:Sc1", "--out-dir", str(tmp_path / "out")])
+    assert ex.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("hapsal: error: --params-json: twin_hhi.agents.subject."
+                          "follow_stiffness_factor: ") and "Fix:" in err and "\n" not in err
+    assert not (tmp_path / "out").exists()
 
 
 # ----------------------------------------------------------------------------- issue 13
@@ -344,8 +468,6 @@ def test_conflict_mode_draws_follow_probabilities():
     with pytest.raises(ValueError, match="sum to 1"):
         hhi.draw_conflict_mode(rng, {"subject_yields": 0.5, "compromise": 0.2,
                                      "hold_weakens": 0.2})
-    with pytest.raises(ValueError, match="exactly"):
-        hhi.draw_conflict_mode(rng, {"subject_yields": 1.0})
 
 
 def test_between_dyad_factors_have_configured_cv(cfg):

@@ -47,31 +47,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pandas as pd
 import yaml
 from scipy.signal import lfilter
 
-from hapsal.config import config_value
+from hapsal.config import validate_section
+from hapsal.io.schema import CANONICAL_UNITS, FT_AXES, required_columns
+from hapsal.protocol import EXPECTED_HHI, HHI_BEHAVIOURS, expected_sequence
 from hapsal.twin.minjerk import mj_scalar
 from hapsal.twin.rigid_body import box_inertia, euler_xyz_from_matrix, point_inertia
 from hapsal.twin.seeding import trial_seed  # one scheme for both twins
 
-FT_CHANNELS = ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")
-POSE_COLUMNS = ("pos_x", "pos_y", "pos_z", "rot_x", "rot_y", "rot_z")
-COLUMNS = (
-    ("time",)
-    + tuple(f"E_{c}" for c in FT_CHANNELS)
-    + tuple(f"S_{c}" for c in FT_CHANNELS)
-    + POSE_COLUMNS
-)
-UNITS = {"time": "s", **{f"{k}_{c}": ("N" if c[0] == "F" else "N*m")
-                         for k in "ES" for c in FT_CHANNELS},
-         "pos_x": "m", "pos_y": "m", "pos_z": "m",
-         "rot_x": "rad", "rot_y": "rad", "rot_z": "rad"}
-BEHAVIOURS = ("HT", "CT", "HR", "CR")
+#: Raw-table columns and their units: the canonical pHHI layout of :mod:`hapsal.io.schema`.
+_COLUMNS = tuple(required_columns("hhi"))
+_UNITS = {c: CANONICAL_UNITS[c] for c in _COLUMNS}
 DEFAULT_CONFIG_PATH = Path(__file__).resolve().parents[3] / "config" / "sections" / "twin_hhi.yaml"
 
 # Intention codes used for the ground truth (Section 2.1.2 definitions).
@@ -93,8 +84,13 @@ class SimulatedTrial:
 
 
 # ----------------------------------------------------------------------------- config
+# Every function below takes the ``twin_hhi`` section as validated by
+# :func:`hapsal.config.validate_section` (the one validator: types, bounds, required keys,
+# token grammar) and reads it directly; the few checks left in code are cross-field rules
+# the schema cannot state, each marked so.
 def load_default_config(path: str | Path | None = None) -> dict:
-    """Return the ``twin_hhi`` section of config/sections/twin_hhi.yaml (or of ``path``)."""
+    """The ``twin_hhi`` section of config/sections/twin_hhi.yaml (or of ``path``), validated
+    against its schema (:func:`hapsal.config.validate_section`)."""
     path = Path(path) if path is not None else DEFAULT_CONFIG_PATH
     if not path.is_file():
         raise ValueError(f"{path}: twin_hhi config file not found; pass cfg explicitly or "
@@ -103,73 +99,60 @@ def load_default_config(path: str | Path | None = None) -> dict:
         doc = yaml.safe_load(fh)
     if not isinstance(doc, dict) or "twin_hhi" not in doc:
         raise ValueError(f"{path}: missing top-level key 'twin_hhi'")
-    return doc["twin_hhi"]
+    return validate_section("twin_hhi", doc["twin_hhi"], what=str(path))
 
 
-def _get(cfg: dict, dotted: str) -> Any:
-    return config_value(cfg, dotted, "twin_hhi")
-
-
-def _num(cfg: dict, dotted: str, lo: float | None = None, hi: float | None = None) -> float:
-    val = _get(cfg, dotted)
-    if isinstance(val, bool) or not isinstance(val, int | float) or not math.isfinite(val):
-        raise ValueError(f"twin_hhi config: '{dotted}' must be a finite number, got {val!r}")
-    if (lo is not None and val < lo) or (hi is not None and val > hi):
-        raise ValueError(f"twin_hhi config: '{dotted}'={val} outside [{lo}, {hi}]; fix the value")
-    return float(val)
-
-
-def _vec(cfg: dict, dotted: str, n: int = 3) -> tuple[float, ...]:
-    val = _get(cfg, dotted)
-    if not isinstance(val, list | tuple) or len(val) != n:
-        raise ValueError(f"twin_hhi config: '{dotted}' must be a list of {n} numbers, got {val!r}")
-    return tuple(float(v) for v in val)
-
-
-def _parse_token(tok: str, where: str) -> tuple:
-    """Primitive token -> (kind, axis, sign, mode, key); grammar: config/sections/twin_hhi.yaml."""
+def _parse_token(tok: str) -> tuple:
+    """Primitive token -> (kind, axis, sign, mode, key); grammar: config/sections/twin_hhi.yaml
+    (the schema's ``token`` pattern admits exactly these forms)."""
     if tok == "-":
         return ("H", None, 0, None, None)
     if tok in ("U", "D"):
         return (tok, None, 0, None, None)
-    if tok in ("R_x+", "R_x-"):
+    if tok[0] == "R":  # R_x+ / R_x-
         return ("R", 0, 1 if tok[-1] == "+" else -1, None, None)
-    if tok.startswith("T_") and len(tok) > 5 and tok[2] in "yz" and tok[3] in "+-":
-        axis = "xyz".index(tok[2])
-        sign = 1 if tok[3] == "+" else -1
-        if tok[4] == ":":
-            return ("T", axis, sign, "rel", tok[5:])
-        if tok[4] == "@":
-            return ("T", axis, sign, "world", tok[5:])
-    raise ValueError(f"twin_hhi config: {where}: unknown primitive token {tok!r}; use '-', U, D, "
-                     "R_x+, R_x-, 'T_<y|z><+|->:<task distance key>' or 'T_<y|z><+|->@<red|black>'")
+    # T_<y|z><+|-><:|@><key>
+    return ("T", "xyz".index(tok[2]), 1 if tok[3] == "+" else -1,
+            "rel" if tok[4] == ":" else "world", tok[5:])
+
+
+def _check_targets(cfg: dict, tokens: list, where: str) -> None:
+    """Cross-field rule the schema cannot state: a token's key names an existing target
+    (world: red/black) or a number of ``task`` (relative distance)."""
+    for tok in tokens:
+        if tok[0] != "T":
+            continue
+        if tok[3] == "world" and tok[4] not in ("red", "black"):
+            raise ValueError(f"twin_hhi config: {where}: unknown world target {tok[4]!r}. "
+                             "Fix: use red or black.")
+        dist = cfg["task"].get(tok[4]) if tok[3] == "rel" else 0.0
+        if isinstance(dist, bool) or not isinstance(dist, int | float) or dist < 0:
+            raise ValueError(f"twin_hhi config: {where}: 'task.{tok[4]}' is {dist!r}, not a "
+                             "distance >= 0. Fix: name a task distance key such as d_red_m.")
 
 
 def _scenario(cfg: dict, scenario: str) -> dict:
-    scen = _get(cfg, "scenarios")
+    """The script of ``scenario`` (a trial's argument, e.g. ``--trials T01:Sc4``)."""
+    scen = cfg["scenarios"]
     if scenario not in scen:
         raise ValueError(f"twin_hhi config: scenario {scenario!r} not in scenarios "
-                         f"{sorted(scen)}; use one of them")
+                         f"{sorted(scen)}. Fix: use one of them.")
     return scen[scenario]
 
 
-def expected_behaviours(scenario: str, cfg: dict | None = None) -> list[str]:
-    """Anticipated behaviours of Table 2.1 for ``scenario`` in order, e.g. Sc4 -> CR, HT, CT."""
-    cfg = load_default_config() if cfg is None else cfg
-    exp = _scenario(cfg, scenario).get("expected")
-    if not isinstance(exp, list):
-        raise ValueError(f"twin_hhi config: scenarios.{scenario}.expected must be a list")
-    return [e for e in exp if e != "-"]
+def expected_behaviours(scenario: str) -> list[str]:
+    """Anticipated behaviours of Table 2.1 for ``scenario`` in order, e.g. Sc4 -> CR, HT, CT
+    (:data:`hapsal.protocol.EXPECTED_HHI`; an unknown scenario is an error)."""
+    return expected_sequence("hhi", scenario)
 
 
 # ----------------------------------------------------------------------------- dyad
-def _draw_spec(rng: np.random.Generator, spec: dict, name: str) -> float:
-    try:
-        mean, sd, lo, hi = (float(spec[k]) for k in ("mean", "sd", "min", "max"))
-    except (KeyError, TypeError) as exc:
-        raise ValueError(f"twin_hhi config: dyad.{name} needs mean, sd, min, max") from exc
-    if sd < 0 or lo > hi:
-        raise ValueError(f"twin_hhi config: dyad.{name}: need sd >= 0 and min <= max")
+def _draw_spec(rng: np.random.Generator, spec: dict, key: str) -> float:
+    """One draw of a truncated normal ``{mean, sd, min, max}`` (a schema ``dist``)."""
+    mean, sd, lo, hi = (float(spec[k]) for k in ("mean", "sd", "min", "max"))
+    if lo > hi:  # cross-field rule the schema cannot state
+        raise ValueError(f"twin_hhi config: '{key}': min {lo:g} > max {hi:g}. Fix: give "
+                         "min <= max.")
     return float(np.clip(mean + sd * rng.standard_normal(), lo, hi))
 
 
@@ -182,11 +165,11 @@ def draw_dyad(cfg: dict, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     out: dict = {}
     for role in ("experimenter", "subject"):
-        specs = _get(cfg, f"dyad.{role}")
+        specs = cfg["dyad"][role]
         keys = _DYAD_KEYS_COMMON + (_DYAD_KEYS_SUBJECT if role == "subject" else ())
-        par = {k: _draw_spec(rng, _get(specs, k), f"{role}.{k}") for k in keys}
-        gspec = _get(specs, "grip_torque_nm")
-        par["grip_torque_nm"] = [_draw_spec(rng, gspec, f"{role}.grip_torque_nm")
+        par = {k: _draw_spec(rng, specs[k], f"dyad.{role}.{k}") for k in keys}
+        gspec = specs["grip_torque_nm"]
+        par["grip_torque_nm"] = [_draw_spec(rng, gspec, f"dyad.{role}.grip_torque_nm")
                                  for _ in range(3)]
         out[role] = par
     out["shared"] = _draw_shared(cfg, seed)
@@ -205,14 +188,12 @@ def dyad_factor(rng: np.random.Generator, cv: float) -> float:
 
 
 def draw_conflict_mode(rng: np.random.Generator, probabilities: dict) -> str:
-    """One conflict-resolution mode (CONFLICT_MODES) drawn with the configured probabilities."""
-    if not isinstance(probabilities, dict) or set(probabilities) != set(CONFLICT_MODES):
-        raise ValueError("twin_hhi config: 'conflict.resolution_probabilities' must give "
-                         f"exactly {list(CONFLICT_MODES)}")
+    """One conflict-resolution mode (CONFLICT_MODES) drawn with the configured probabilities
+    (the schema gives each mode a probability in [0, 1])."""
     p = np.array([float(probabilities[k]) for k in CONFLICT_MODES])
-    if np.any(p < 0) or not math.isclose(p.sum(), 1.0, abs_tol=1e-6):
-        raise ValueError("twin_hhi config: 'conflict.resolution_probabilities' must be >= 0 "
-                         f"and sum to 1, got {p.sum():g}")
+    if not math.isclose(p.sum(), 1.0, abs_tol=1e-6):  # cross-field: the schema cannot sum
+        raise ValueError("twin_hhi config: 'conflict.resolution_probabilities' sum to "
+                         f"{p.sum():g}. Fix: make the three probabilities sum to 1.")
     return CONFLICT_MODES[int(np.searchsorted(np.cumsum(p) / p.sum(), rng.uniform(),
                                               side="right"))]
 
@@ -221,14 +202,12 @@ def _draw_shared(cfg: dict, seed: int) -> dict:
     """Dyad-level traits shared by both partners: amplitude and speed factors, mean internal
     force (N, squeeze > 0) and, with ``conflict.draw_per: dyad``, the resolution mode."""
     rng = _stream(seed, 13)
-    shared = {"amplitude_factor": dyad_factor(rng, _num(cfg, "dyad.amplitude_cv", 0, 0.35)),
-              "speed_factor": dyad_factor(rng, _num(cfg, "dyad.speed_cv", 0, 0.35)),
-              "internal_force_N": _draw_spec(rng, _get(cfg, "internal_force.dyad_mean_N"),
+    shared = {"amplitude_factor": dyad_factor(rng, float(cfg["dyad"]["amplitude_cv"])),
+              "speed_factor": dyad_factor(rng, float(cfg["dyad"]["speed_cv"])),
+              "internal_force_N": _draw_spec(rng, cfg["internal_force"]["dyad_mean_N"],
                                              "internal_force.dyad_mean_N")}
-    per = _get(cfg, "conflict.draw_per")
-    if per not in ("dyad", "trial"):
-        raise ValueError(f"twin_hhi config: 'conflict.draw_per' must be dyad or trial, got {per!r}")
-    mode = draw_conflict_mode(rng, _get(cfg, "conflict.resolution_probabilities"))
+    per = cfg["conflict"]["draw_per"]  # dyad or trial (schema enum)
+    mode = draw_conflict_mode(rng, cfg["conflict"]["resolution_probabilities"])
     shared["conflict_mode"] = mode if per == "dyad" else None
     return shared
 
@@ -268,12 +247,12 @@ class _Agent:
         self.m = geo["mass"]
         self.Ixx = geo["Ixx"]
         self.g0 = geo["g"]
-        self.Fmax = _num(cfg, "agents.max_force_n", 0)
-        self.Tmax = _num(cfg, "agents.max_wrist_torque_nm", 0)
+        self.Fmax = float(cfg["agents"]["max_force_n"])
+        self.Tmax = float(cfg["agents"]["max_wrist_torque_nm"])
         self.noise = noise
-        pr = _get(cfg, "primitives")
+        pr = cfg["primitives"]
         self.pr = pr
-        self.task = _get(cfg, "task")
+        self.task = cfg["task"]
         # self-chosen amplitudes (no marked end point) scale with the dyad; the red/black
         # targets are marked on the table and stay where they are
         amp = float(shared["amplitude_factor"])
@@ -281,9 +260,9 @@ class _Agent:
         self.rot = math.radians(float(self.task["rotation_deg"])) * amp
         self.targets = geo["targets"]
         self.mode = mode
-        self.comp_frac = _num(cfg, "conflict.compromise_fraction", 0.0, 1.0)
-        self.decay_tau = _num(cfg, "conflict.hold_decay_time_s", 1e-3)
-        ag = _get(cfg, "agents")
+        self.comp_frac = float(cfg["conflict"]["compromise_fraction"])
+        self.decay_tau = float(cfg["conflict"]["hold_decay_time_s"])
+        ag = cfg["agents"]
         self.settle_dwell = float(ag["settle_dwell_s"])
         self.vq = float(ag["quiet_speed_m_s"])
         self.wq = float(ag["quiet_rate_rad_s"])
@@ -778,43 +757,45 @@ class _Agent:
 # ----------------------------------------------------------------------------- geometry
 def _geometry(cfg: dict) -> dict:
     """Masses, inertia and attachment points of the Section 2.1.1 object."""
-    m_body = _num(cfg, "object.body_mass_kg", 0)
-    m_handle = _num(cfg, "object.handle_mass_kg", 0)
-    m_sensor = _num(cfg, "object.sensor_mass_kg", 0)
-    frac = _num(cfg, "object.sensor_outboard_fraction", 0, 1)
-    size = _vec(cfg, "object.size_m")
-    if min(size) <= 0:
-        raise ValueError("twin_hhi config: 'object.size_m' entries must be > 0")
+    m_body = float(cfg["object"]["body_mass_kg"])
+    m_handle = float(cfg["object"]["handle_mass_kg"])
+    m_sensor = float(cfg["object"]["sensor_mass_kg"])
+    frac = float(cfg["object"]["sensor_outboard_fraction"])
+    size = tuple(float(v) for v in cfg["object"]["size_m"])
     m_tool = m_handle + frac * m_sensor  # carried by the hand side of each gauge
     m_in = (1.0 - frac) * m_sensor
     mass = m_body + 2.0 * (m_handle + m_sensor)
-    geo: dict = {"mass": mass, "m_tool": m_tool, "size": size, "g": _num(cfg, "gravity_m_s2", 0)}
+    geo: dict = {"mass": mass, "m_tool": m_tool, "size": size, "g": float(cfg["gravity_m_s2"])}
     inertia = box_inertia(m_body, *size)
     geo["grip"], geo["handle"], geo["sensor_pos"], geo["sensor_rot"] = {}, {}, {}, {}
     for k in "ES":
-        geo["grip"][k] = _vec(cfg, f"object.grip_m.{k}")
-        geo["handle"][k] = _vec(cfg, f"object.handle_com_m.{k}")
-        geo["sensor_pos"][k] = _vec(cfg, f"sensors.{k}.position_m")
-        rot = np.asarray(_get(cfg, f"sensors.{k}.rotation_sensor_to_object"), dtype=float)
-        if rot.shape != (3, 3) or not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6) \
+        geo["grip"][k] = tuple(float(v) for v in cfg["object"]["grip_m"][k])
+        geo["handle"][k] = tuple(float(v) for v in cfg["object"]["handle_com_m"][k])
+        geo["sensor_pos"][k] = tuple(float(v) for v in cfg["sensors"][k]["position_m"])
+        rot = np.asarray(cfg["sensors"][k]["rotation_sensor_to_object"], dtype=float)
+        # the schema gives a 3x3 matrix; that it is a proper rotation it cannot state
+        if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6) \
                 or not np.isclose(np.linalg.det(rot), 1.0, atol=1e-6):
-            raise ValueError(f"twin_hhi config: 'sensors.{k}.rotation_sensor_to_object' must be a "
-                             "3x3 proper rotation matrix")
+            raise ValueError(f"twin_hhi config: 'sensors.{k}.rotation_sensor_to_object' is not "
+                             "a proper rotation. Fix: give an orthonormal 3x3 matrix with "
+                             "determinant +1.")
         geo["sensor_rot"][k] = rot
         inertia = inertia + point_inertia(m_tool, geo["handle"][k])
         inertia = inertia + point_inertia(m_in, geo["sensor_pos"][k])
     geo["I"] = (float(inertia[0, 0]), float(inertia[1, 1]), float(inertia[2, 2]))
     geo["Ixx"] = geo["I"][0]
-    d_red, d_black = _num(cfg, "task.d_red_m", 0), _num(cfg, "task.d_black_m", 0)
-    u_red = np.asarray(_vec(cfg, "task.red_direction_world"))
-    u_black = np.asarray(_vec(cfg, "task.black_direction_world"))
+    d_red, d_black = float(cfg["task"]["d_red_m"]), float(cfg["task"]["d_black_m"])
+    u_red = np.asarray(cfg["task"]["red_direction_world"], dtype=float)
+    u_black = np.asarray(cfg["task"]["black_direction_world"], dtype=float)
     red = d_red * u_red / np.linalg.norm(u_red)
     black = red + d_black * u_black / np.linalg.norm(u_black)
     geo["targets"] = {"red": (float(red[1]), float(red[2])),
                       "black": (float(black[1]), float(black[2]))}
-    geo["beeps"] = tuple(float(b) for b in _get(cfg, "beeps_s"))
-    if len(geo["beeps"]) != 2 or geo["beeps"][1] <= geo["beeps"][0]:
-        raise ValueError("twin_hhi config: 'beeps_s' must be [grasp, start] with start > grasp")
+    geo["beeps"] = tuple(float(b) for b in cfg["beeps_s"])
+    if geo["beeps"][1] <= geo["beeps"][0]:  # cross-field; the schema gives two times >= 0
+        raise ValueError(f"twin_hhi config: 'beeps_s' = {list(geo['beeps'])}: the start beep "
+                         "is not after the grasp beep. Fix: give [grasp, start] with start > "
+                         "grasp.")
     return geo
 
 
@@ -838,27 +819,18 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
     unilateral table contact, two impedance agents, F/T + camera sensor models.
     """
     geo = _geometry(cfg)
-    fs = _num(cfg, "sample_rate_hz", 100)
-    sub = int(_num(cfg, "physics_substeps", 1, 50))
+    fs = float(cfg["sample_rate_hz"])
+    sub = int(cfg["physics_substeps"])
     dt = 1.0 / (fs * sub)
-    t_cap = _num(cfg, "max_duration_s", 1)
-    settle_end = _num(cfg, "settle_after_end_s", 0)
+    t_cap = float(cfg["max_duration_s"])
+    settle_end = float(cfg["settle_after_end_s"])
     scen = _scenario(cfg, scenario)
-    e_tokens = [_parse_token(t, f"scenarios.{scenario}.experimenter")
-                for t in _get(scen, "experimenter")]
-    if "D" in [t[0] for t in e_tokens]:  # E's script ends with its D (trailing '-' unused)
-        e_tokens = e_tokens[: [t[0] for t in e_tokens].index("D") + 1]
-    else:
-        raise ValueError(f"twin_hhi config: scenarios.{scenario}.experimenter has no D; the "
-                         "experimenter must put the object down")
-    s_tokens = [_parse_token(t, "task.subject_script") for t in _get(cfg, "task.subject_script")]
-    for tok in s_tokens + e_tokens:
-        if tok[0] == "T":
-            if tok[3] == "world" and tok[4] not in geo["targets"]:
-                raise ValueError(f"twin_hhi config: unknown world target {tok[4]!r}; use red "
-                                 "or black")
-            if tok[3] == "rel":
-                _num(cfg, f"task.{tok[4]}", 0)
+    e_tokens = [_parse_token(t) for t in scen["experimenter"]]
+    # E's script ends with its D (the schema requires one; a trailing '-' is unused)
+    e_tokens = e_tokens[: [t[0] for t in e_tokens].index("D") + 1]
+    s_tokens = [_parse_token(t) for t in cfg["task"]["subject_script"]]
+    _check_targets(cfg, e_tokens, f"scenarios.{scenario}.experimenter")
+    _check_targets(cfg, s_tokens, "task.subject_script")
     for role in ("experimenter", "subject", "shared"):
         if role not in dyad:
             raise ValueError(f"simulate_trial: dyad lacks '{role}'; build it with draw_dyad()")
@@ -868,9 +840,9 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
     rng_new = _stream(seed, 13)  # internal force and per-trial conflict mode
     mode = shared["conflict_mode"]
     if mode is None:
-        mode = draw_conflict_mode(rng_new, _get(cfg, "conflict.resolution_probabilities"))
+        mode = draw_conflict_mode(rng_new, cfg["conflict"]["resolution_probabilities"])
     n_cap = int(round(t_cap * fs)) + 1
-    fc = _num(cfg, "agents.tremor_cutoff_hz", 0.1)
+    fc = float(cfg["agents"]["tremor_cutoff_hz"])
     ag_E = _Agent("E", dyad["experimenter"], cfg, e_tokens, geo, rng,
                   _tremor(rng, n_cap, dyad["experimenter"]["force_noise_n"], fc, fs),
                   shared, mode)
@@ -881,11 +853,12 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
     # two partner forces are equal and opposite on one line, so they move nothing
     f_int = internal_force_series(
         rng_new, n_cap, float(shared["internal_force_N"]),
-        _num(cfg, "internal_force.within_trial_sd_N", 0),
-        _num(cfg, "internal_force.time_constant_s", 0.01), fs).tolist()
+        float(cfg["internal_force"]["within_trial_sd_N"]),
+        float(cfg["internal_force"]["time_constant_s"]), fs).tolist()
     n_g = np.subtract(geo["grip"]["E"], geo["grip"]["S"])
-    if not np.linalg.norm(n_g) > 0:
-        raise ValueError("twin_hhi config: 'object.grip_m' E and S must differ")
+    if not np.linalg.norm(n_g) > 0:  # cross-field rule the schema cannot state
+        raise ValueError("twin_hhi config: 'object.grip_m': E and S grip at the same point. "
+                         "Fix: give the two grips different positions.")
     ngx, ngy, ngz = (float(v) for v in n_g / np.linalg.norm(n_g))
 
     # table contact at the 4 bottom corners
@@ -893,16 +866,16 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
     g0 = geo["g"]
     Ixx, Iyy, Izz = geo["I"]
     hx, hy, hz = (0.5 * v for v in geo["size"])
-    k_c = _num(cfg, "table.stiffness_n_per_m", 0)
-    c_c = _num(cfg, "table.damping_ns_per_m", 0)
-    c_t = _num(cfg, "table.tangential_damping_ns_per_m", 0)
-    mu = _num(cfg, "table.friction_coefficient", 0)
+    k_c = float(cfg["table"]["stiffness_n_per_m"])
+    c_c = float(cfg["table"]["damping_ns_per_m"])
+    c_t = float(cfg["table"]["tangential_damping_ns_per_m"])
+    mu = float(cfg["table"]["friction_coefficient"])
     x_table = -hx + m * g0 / (4.0 * k_c)  # resting COM exactly at the world origin
     corners = [(-hx, sy * hy, sz * hz) for sy in (-1, 1) for sz in (-1, 1)]
-    lifted_h = 0.5 * _num(cfg, "task.lift_height_m", 0.01)
+    lifted_h = 0.5 * float(cfg["task"]["lift_height_m"])
     vq2 = ag_E.vq2
     wq2 = ag_E.wq2
-    a_q = dt / _num(cfg, "agents.quiet_filter_s", 1e-4)
+    a_q = dt / float(cfg["agents"]["quiet_filter_s"])
     v2_lp = w2_lp = 0.0
 
     px = py = pz = 0.0
@@ -914,7 +887,7 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
     down = False
     log: list = []
     intents: list = []
-    dec = max(1, int(round(_num(cfg, "truth.decimation_s", 0.0001) * fs)))
+    dec = max(1, int(round(float(cfg["truth"]["decimation_s"]) * fs)))
     t_end = None
     n_out = n_cap
     i = 0
@@ -1053,8 +1026,8 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
     truth = _truth(cfg, np.asarray(intents, dtype=float), n_out / fs)
     meta = {
         "study": "hhi", "subject": subject, "trial": trial_id, "scenario": scenario,
-        "sample_rate_hz": int(fs), "camera_rate_hz": float(_num(cfg, "camera.rate_hz", 1)),
-        "beeps_s": list(geo["beeps"]), "units": dict(UNITS),
+        "sample_rate_hz": int(fs), "camera_rate_hz": float(cfg["camera"]["rate_hz"]),
+        "beeps_s": list(geo["beeps"]), "units": dict(_UNITS),
         "frames": {
             "world": "origin at the object's resting position on the table, X up, "
                      "gravity (-9.81, 0, 0) m/s^2",
@@ -1075,7 +1048,8 @@ def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject:
                  "amplitude_factor": float(shared["amplitude_factor"]),
                  "speed_factor": float(shared["speed_factor"]),
                  "internal_force_mean_N": float(shared["internal_force_N"]),
-                 "expected_behaviours": expected_behaviours(scenario, cfg),
+                 # Table 2.1 (hapsal.protocol); a scenario of one's own anticipates none
+                 "expected_behaviours": list(EXPECTED_HHI.get(scenario, ())),
                  "targets_world_yz_m": {k: list(v) for k, v in geo["targets"].items()}},
     }
     return SimulatedTrial(data=data, meta=meta, truth=truth)
@@ -1097,7 +1071,7 @@ def _sensor_table(cfg: dict, geo: dict, L: np.ndarray, fs: float,
     g_w = np.zeros((n, 3))
     g_w[:, 0] = -geo["g"]
     spec_o = to_obj(g_w - acc)  # gravity minus COM acceleration, object frame
-    sens = _get(cfg, "sensors")
+    sens = cfg["sensors"]
     res_f = float(sens["resolution_force_n"])
     res_t = float(sens["resolution_torque_nm"])
     rng_f = np.asarray(sens["range_force_n"], dtype=float)
@@ -1125,10 +1099,10 @@ def _sensor_table(cfg: dict, geo: dict, L: np.ndarray, fs: float,
         F_sens = np.clip(np.round(F_sens / res_f) * res_f, -rng_f, rng_f)
         T_sens = np.clip(np.round(T_sens / res_t) * res_t, -rng_t, rng_t)
         for c in range(3):
-            cols[f"{k}_{FT_CHANNELS[c]}"] = F_sens[:, c]
-            cols[f"{k}_{FT_CHANNELS[c + 3]}"] = T_sens[:, c]
+            cols[f"{k}_{FT_AXES[c]}"] = F_sens[:, c]
+            cols[f"{k}_{FT_AXES[c + 3]}"] = T_sens[:, c]
     # camera: frames at offset + k / rate, zero-order held to the F/T clock
-    cam = _get(cfg, "camera")
+    cam = cfg["camera"]
     rate = float(cam["rate_hz"])
     offset = rng.uniform(0.0, 1.0 / rate)
     t = cols["time"]
@@ -1143,7 +1117,7 @@ def _sensor_table(cfg: dict, geo: dict, L: np.ndarray, fs: float,
         cols[name] = p_cam[k_of_t, c]
     for c, name in enumerate(("rot_x", "rot_y", "rot_z")):
         cols[name] = e_cam[k_of_t, c]
-    df = pd.DataFrame({c: np.asarray(cols[c], dtype=np.float64) for c in COLUMNS})
+    df = pd.DataFrame({c: np.asarray(cols[c], dtype=np.float64) for c in _COLUMNS})
     return df
 
 
@@ -1155,8 +1129,8 @@ def _truth(cfg: dict, I: np.ndarray, t_total: float) -> pd.DataFrame:
     tolerance / same rotation direction, executing or about to) or follows after yielding,
     otherwise conflicting. Rotation takes precedence; U, D, holds and pauses give no label.
     """
-    tol = _num(cfg, "truth.same_target_tolerance_m", 0)
-    min_seg = _num(cfg, "truth.min_segment_s", 0)
+    tol = float(cfg["truth"]["same_target_tolerance_m"])
+    min_seg = float(cfg["truth"]["min_segment_s"])
     empty = pd.DataFrame({"t_start": pd.Series(dtype=float), "t_end": pd.Series(dtype=float),
                           "behaviour": pd.Series(dtype=object)})
     if I.size == 0:
@@ -1193,7 +1167,7 @@ def _truth(cfg: dict, I: np.ndarray, t_total: float) -> pd.DataFrame:
         t0 = float(t[a])
         t1 = float(t[b]) if b < t.size else min(float(t[b - 1]) + dt, t_total)
         if t1 - t0 >= min_seg:
-            rows.append((t0, t1, BEHAVIOURS[c - 1]))
+            rows.append((t0, t1, HHI_BEHAVIOURS[c - 1]))
     if not rows:
         return empty
     return pd.DataFrame(rows, columns=["t_start", "t_end", "behaviour"])
@@ -1204,7 +1178,10 @@ def simulate_subject(cfg: dict, subject: str, seed: int,
     """Simulate all ``trials`` [(trial_id, scenario), ...] of one subject (one dyad).
 
     The dyad is drawn once from the subject seed; trial k uses :func:`trial_seed`(seed, k).
+    ``cfg`` is the ``twin_hhi`` section; it is validated here (:func:`hapsal.config.
+    validate_section`, a no-op on a section that already passed, as from the CLI).
     """
+    cfg = validate_section("twin_hhi", cfg, what="simulate_subject")
     dyad = draw_dyad(cfg, seed)
     return [simulate_trial(cfg, dyad, scen, tid, subject, trial_seed(seed, k))
             for k, (tid, scen) in enumerate(trials)]
