@@ -16,7 +16,12 @@ import yaml
 from scipy.stats import studentized_range
 
 from hapsal.cli import main
-from hapsal.report.comparison import analysis_choice, hri_section, statement_holds
+from hapsal.report.comparison import (
+    analysis_choice,
+    hri_section,
+    inputs_from_results,
+    statement_holds,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -60,8 +65,8 @@ def _hri_results(tmp: Path) -> Path:
 def test_alpha_changes_the_chapter3_verdicts(tmp_path):
     res = _hri_results(tmp_path)
     ref = yaml.safe_load((ROOT / "config/paper_reference.yaml").read_text())["hri"]
-    at5 = "\n".join(hri_section(ref, res, alpha=0.05))
-    at1 = "\n".join(hri_section(ref, res, alpha=0.01))
+    at5 = "\n".join(hri_section(ref, inputs_from_results(res), alpha=0.05))
+    at1 = "\n".join(hri_section(ref, inputs_from_results(res), alpha=0.01))
     # Tukey gives A=C1, B=C3, diff 5: C3 - C1 = -5 with p 0.03 -> "C3 vs C1: lower" holds
     # at 5 %, not at 1 %; all other statements have no row (not testable).
     assert "| F_H_AVE | ES2 | C3 vs C1: lower | -5, 0.03 | holds |" in at5
@@ -71,7 +76,7 @@ def test_alpha_changes_the_chapter3_verdicts(tmp_path):
 
 
 def test_alpha_changes_the_anova_agreement(tmp_path):
-    tables = _hri_results(tmp_path) / "tables"
+    tables = inputs_from_results(_hri_results(tmp_path))
     # one-way p 0.03 vs RM p_GG 0.2: significant vs not at 5 %; both not at 1 %.
     assert "agrees in 0 of 1 scenario × metric cells; it differs in: ES2/F_H_AVE." in \
         analysis_choice(tables, 0.05)[-1]
@@ -184,7 +189,8 @@ def test_comparison_labels_the_intervals_with_their_level(tmp_path):
     res = _hri_results(tmp_path)
     ci = pd.read_csv(res / "hri/compare/ci.csv").assign(level=0.9)
     ci.to_csv(res / "hri/compare/ci.csv", index=False)
-    text = paper_comparison(ROOT / "config/paper_reference.yaml", res, alpha=0.05)
+    text = paper_comparison(ROOT / "config/paper_reference.yaml", inputs_from_results(res),
+                            alpha=0.05)
     assert "CIs are 90% subject-clustered bootstrap intervals" in text
     assert ("| run | paper acc. (%) | ours acc. (%) | 90% CI | paper BER | ours BER "
             "| 90% CI |") in text

@@ -136,5 +136,6 @@ rule figures_chapter3:
         out=lambda w, output: out_dir(output),
     shell:
         "hapsal figure chapter3 --confusion {input.confusion} --trials {input.trials}"
-        " --metrics {input.metrics} --tukey {input.tukey} --out-dir {params.out}"
+        " --truth {input.truth} --metrics {input.metrics} --tukey {input.tukey}"
+        " --out-dir {params.out}"
         " {params.oracle} > {log} 2>&1"

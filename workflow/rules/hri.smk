@@ -118,5 +118,5 @@ rule online_quality_hri:
         cfg=config_keys("twin_hri", "controller.vote_window", "controller.vote_hop"),
     shell:
         "hapsal online-quality --params-json {params.cfg:q} --inputs {input.trials}"
-        " --out {output.table}"
+        " --truth {input.truth} --out {output.table}"
         " --per-trial {output.per_trial} > {log} 2>&1"

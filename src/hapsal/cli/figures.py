@@ -39,7 +39,7 @@ def _chapter3(args: argparse.Namespace) -> None:
     from hapsal.figures.chapter3 import chapter3_figures
 
     chapter3_figures(args.confusion, args.trials, args.metrics, args.tukey, args.out_dir,
-                     tukey_oracle=args.tukey_oracle)
+                     tukey_oracle=args.tukey_oracle, truth=args.truth)
 
 
 def add_figure_commands(sub, add_config_args) -> None:
@@ -65,7 +65,12 @@ def add_figure_commands(sub, add_config_args) -> None:
 
     q = fsub.add_parser("chapter3", help="Figures 3.7, 3.9, 3.10")
     q.add_argument("--confusion", required=True)
-    q.add_argument("--trials", nargs="+", required=True)
+    q.add_argument("--trials", nargs="+", required=True,
+                   help="Fig. 3.9 trials (<subject>/<trial>.parquet, sidecar beside)")
+    q.add_argument("--truth", nargs="*", default=[],
+                   help="ground truth <subject>/<trial>.truth.csv of some of --trials, matched "
+                        "by subject folder and trial name and shaded; a trial without one is "
+                        "drawn unshaded")
     q.add_argument("--metrics", required=True)
     q.add_argument("--tukey", required=True)
     q.add_argument("--tukey-oracle", default=None, help="all-conditions Tukey (C3_oracle)")

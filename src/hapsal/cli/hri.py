@@ -48,19 +48,21 @@ def cmd_online_quality(args: argparse.Namespace) -> None:
     from hapsal.report.summarize import to_markdown
 
     ctl = _section(args, "twin_hri")["controller"]
-    truths = [Path(str(p).removesuffix(".parquet") + ".truth.csv") for p in args.inputs]
-    for truth in truths:
-        if not truth.exists():
+    if len(args.truth) != len(args.inputs):
+        raise CliError(f"--truth has {len(args.truth)} file(s) for {len(args.inputs)} trial(s). "
+                       "Fix: give each trial's <trial>.truth.csv, in the order of --inputs.")
+    for truth in args.truth:
+        if not Path(truth).is_file():
             raise CliError(f"{truth}: ground truth not found (simulated trials only). Fix: "
-                           "pass raw trials of simulated subjects.")
+                           "pass raw trials of simulated subjects and their truth files.")
     trials = ((pd.read_parquet(p), pd.read_csv(t), _read_json(_sidecar_of(p)))
-              for p, t in zip(args.inputs, truths, strict=True))
+              for p, t in zip(args.inputs, args.truth, strict=True))
     table, per_trial = online_quality_tables(trials, ctl["vote_window"], ctl["vote_hop"])
     write_csv(table, args.out)
     write_csv(per_trial, args.per_trial)
     Path(str(args.out).removesuffix(".csv") + ".md").write_text(to_markdown(table))
     for out in (args.out, args.per_trial):
-        write_provenance(out, args.inputs, ctl, "online_quality")
+        write_provenance(out, [*args.inputs, *args.truth], ctl, "online_quality")
 
 def add_commands(sub) -> None:
     """Register the task-metrics, online-quality subcommand(s)."""
@@ -77,6 +79,8 @@ def add_commands(sub) -> None:
     p = sub.add_parser("online-quality", help="C3 online classification vs ground truth")
     _add_config_args(p)
     p.add_argument("--inputs", nargs="+", required=True, help="raw C3 / C3_oracle trials")
+    p.add_argument("--truth", nargs="+", required=True,
+                   help="each trial's ground truth (<trial>.truth.csv), same order")
     p.add_argument("--out", required=True, help="pooled table (CSV; a .md copy beside it)")
     p.add_argument("--per-trial", required=True, help="per-trial table (CSV)")
     p.set_defaults(func=cmd_online_quality)

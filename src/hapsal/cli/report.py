@@ -69,6 +69,25 @@ def _stats_hri(args: argparse.Namespace) -> None:
     (out / "statistics_hri.md").write_text("\n".join(md))
 
 
+def _comparison_inputs(args: argparse.Namespace) -> dict[str, Path]:
+    """Role -> path: the files found under ``--results`` (if given), then every
+    ``--input ROLE=PATH`` (which wins)."""
+    from hapsal.cli import CliError
+    from hapsal.report.comparison import inputs_from_results
+
+    inputs = inputs_from_results(args.results) if args.results else {}
+    for pair in args.input or ():
+        role, sep, path = pair.partition("=")
+        if not sep or not role or not path:
+            raise CliError(f"--input {pair!r}: not ROLE=PATH. Fix: give e.g. "
+                           "--input classification_hhi=results/tables/classification_hhi.csv.")
+        inputs[role] = Path(path)
+    if not inputs:
+        raise CliError("paper-comparison: no input files. Fix: pass --input ROLE=PATH ... "
+                       "(roles: hapsal paper-comparison --help) or --results DIR.")
+    return inputs
+
+
 def _paper_comparison(args: argparse.Namespace) -> None:
     from hapsal.report.comparison import paper_comparison
 
@@ -77,7 +96,7 @@ def _paper_comparison(args: argparse.Namespace) -> None:
         from hapsal.config import section_config
 
         alpha = section_config((), "statistics")["alpha"]
-    text = paper_comparison(args.reference, args.results, alpha)
+    text = paper_comparison(args.reference, _comparison_inputs(args), alpha)
     tmp = Path(args.out + ".tmp")
     tmp.write_text(text)
     tmp.replace(args.out)
@@ -169,9 +188,23 @@ def add_report_commands(sub, add_config_args) -> None:
     p.add_argument("--out-dir", required=True)
     p.set_defaults(func=_stats_hri)
 
-    p = sub.add_parser("paper-comparison", help="results/paper_comparison.md")
-    p.add_argument("--reference", required=True)
-    p.add_argument("--results", default="results")
+    from hapsal.report.comparison import INPUTS
+
+    roles = "\n".join(f"  {role:<28} {rel}: {what}" for role, (rel, what) in INPUTS.items())
+    p = sub.add_parser(
+        "paper-comparison", help="results/paper_comparison.md",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="The paper's figures beside ours (hapsal.report.comparison), from the "
+                    "files given by role.\nThe workflow passes its declared inputs as "
+                    "--input ROLE=PATH; by hand, --results DIR takes\nevery role's file "
+                    "present under DIR (the workflow's layout) and --input overrides one.\n"
+                    "Chapter 2 is reported when classification_hhi is given, Chapter 3 when "
+                    "ci_hri is.\n\nroles (place under results/: content):\n" + roles)
+    p.add_argument("--reference", required=True, help="config/paper_reference.yaml")
+    p.add_argument("--input", nargs="+", action="extend", metavar="ROLE=PATH", default=None,
+                   help="input files by role (see the list above)")
+    p.add_argument("--results", default=None,
+                   help="take every role's file present under this results folder")
     p.add_argument("--alpha", type=float, default=None,
                    help="significance level of the Chapter 3 statements (statistics.alpha; "
                         "default: the default config's)")

@@ -25,13 +25,47 @@ SHADE = {"WH": "#fff3b0", "CD": "#d9d9d9", "CP": "#f7c6d9"}
 OURS = {"C3_oracle": "C3_oracle (ours)"}
 
 
-def figure_online_trials(trials: Sequence[str | Path], stem: str | Path) -> None:
+TRUTH_SUFFIX = ".truth.csv"
+
+
+def _trial_key(path: Path) -> tuple[str, str]:
+    """(subject, trial) of a trial file ``<subject>/<trial>.<ext>`` or of its ground truth
+    ``<subject>/<trial>.truth.csv`` (the twins' layout)."""
+    name = path.name[: -len(TRUTH_SUFFIX)] if path.name.endswith(TRUTH_SUFFIX) else path.stem
+    return path.parent.name, name
+
+
+def match_truth(trials: Sequence[str | Path],
+                truth: Sequence[str | Path] = ()) -> list[Path | None]:
+    """The ground-truth file of each trial (or None), matched by subject folder and trial
+    name: ``<subject>/<trial>.truth.csv`` belongs to ``<subject>/<trial>.parquet``. A truth
+    file that matches no trial, or two for one trial, is a one-line error."""
+    by_key: dict[tuple[str, str], Path] = {}
+    fix = "Fix: give one <subject>/<trial>.truth.csv per drawn trial, or none."
+    for f in map(Path, truth):
+        key = _trial_key(f)
+        if not f.name.endswith(TRUTH_SUFFIX):
+            raise ValueError(f"{f}: --truth: not a <trial>{TRUTH_SUFFIX} file. {fix}")
+        if key in by_key:
+            raise ValueError(f"{f}: --truth: a second ground truth of {'/'.join(key)}. {fix}")
+        by_key[key] = f
+    keys = [_trial_key(Path(t)) for t in trials]
+    for key, f in by_key.items():
+        if key not in keys:
+            raise ValueError(f"{f}: --truth: no trial {'/'.join(key)} among --trials. {fix}")
+    return [by_key.get(k) for k in keys]
+
+
+def figure_online_trials(trials: Sequence[str | Path], stem: str | Path,
+                         truth: Sequence[str | Path] = ()) -> None:
     """Figure 3.9: human and robot xy forces (object frame) with raw and voted predictions.
 
-    Ground-truth behaviour (``<trial>.truth.csv`` beside a simulated trial) is shaded as in
-    the paper; vertical lines mark the logged events (robot proactive: green, back to
-    follower: red, new target on the screen: black dotted).
+    The ground-truth behaviour of a trial, if ``truth`` holds its ``<trial>.truth.csv``
+    (:func:`match_truth`; simulated trials), is shaded as in the paper; a trial without one
+    is drawn unshaded. Vertical lines mark the logged events (robot proactive: green, back
+    to follower: red, new target on the screen: black dotted).
     """
+    truths = match_truth(trials, truth)
     fig, axes = plt.subplots(2, len(trials), figsize=(4.0 * len(trials), 4.8), squeeze=False,
                              sharex="col")
     for col, path in enumerate(trials):
@@ -39,12 +73,11 @@ def figure_online_trials(trials: Sequence[str | Path], stem: str | Path) -> None
         meta = json.loads(path.with_suffix(".json").read_text())
         t = pd.read_parquet(path)
         time = t["time"].to_numpy()
-        truth = path.with_name(path.stem + ".truth.csv")
+        segs = [] if truths[col] is None else list(pd.read_csv(truths[col]).itertuples())
         ev = meta.get("events", {})
         for ax in axes[:, col]:
-            if truth.exists():
-                for seg in pd.read_csv(truth).itertuples():
-                    ax.axvspan(seg.t_start, seg.t_end, color=SHADE.get(seg.behaviour, "w"),
+            for seg in segs:
+                ax.axvspan(seg.t_start, seg.t_end, color=SHADE.get(seg.behaviour, "w"),
                                lw=0, zorder=0)
             for x in ev.get("robot_proactive_s") or []:
                 ax.axvline(x, color="tab:green", lw=0.8)
@@ -134,9 +167,12 @@ def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | 
 
 def chapter3_figures(confusion: str | Path, trials: Sequence[str | Path], metrics: str | Path,
                      tukey: str | Path, out_dir: str | Path,
-                     tukey_oracle: str | Path | None = None) -> None:
+                     tukey_oracle: str | Path | None = None,
+                     truth: Sequence[str | Path] = ()) -> None:
+    """Figures 3.7, 3.9 and 3.10 from exactly these files (``truth``: the ground truth of
+    some of ``trials``, shaded in Fig. 3.9)."""
     out = Path(out_dir)
     figure_confusions([(confusion, "RF, WPB (WH/CD/CP)")], out / "fig3_7_confusion")
-    figure_online_trials(trials, out / "fig3_9_online_c3")
+    figure_online_trials(trials, out / "fig3_9_online_c3", truth)
     figure_task_metrics(pd.read_csv(metrics), pd.read_csv(tukey), out / "fig3_10_task_metrics",
                         tukey_oracle=None if tukey_oracle is None else pd.read_csv(tukey_oracle))

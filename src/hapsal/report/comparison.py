@@ -2,16 +2,97 @@
 each qualitative claim holds. The paper's numbers come from ``config/paper_reference.yaml``.
 
 Decision rules for the qualitative claims are stated in the output next to each verdict.
+
+Inputs are named by role (:data:`INPUTS`: role -> the file's place in the workflow's
+``results/`` and what it is); :func:`paper_comparison` receives a mapping role -> path and
+reads only those files, so the rule passes exactly its declared inputs and a reviewer can
+point any role at a file of their choice. A Chapter is reported when its gate role is
+given (``classification_hhi``, ``ci_hri``); roles marked optional add their section when
+given and are left out otherwise.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 import pandas as pd
 import yaml
 
 from hapsal.classification import claims
+
+#: Roles of the comparison's input files: role -> (path in the workflow's results/, what it
+#: is; "optional" roles add a section when given). The rule ``paper_comparison`` passes each
+#: as ``--input ROLE=PATH``; :func:`inputs_from_results` finds them in a results folder.
+INPUTS: dict[str, tuple[str, str]] = {
+    # Chapter 2 (gate: classification_hhi)
+    "classification_hhi": ("tables/classification_hhi.csv", "trial-split runs (summarize-hhi)"),
+    "loso_hhi": ("tables/loso_hhi.csv", "leave-one-subject-out folds and their mean"),
+    "mdi_ranking_hhi": ("tables/mdi_ranking_hhi.csv", "MDI feature ranking (WPB)"),
+    "mcnemar_hhi": ("tables/mcnemar_hhi.csv", "McNemar tests between runs"),
+    "confusion_FSB_hhi": ("hhi/classification/FSB_rf/confusion.csv", "FSB RF confusion"),
+    "confusion_FPB_hhi": ("hhi/classification/FPB_rf/confusion.csv", "FPB RF confusion"),
+    "confusion_WPB_hhi": ("hhi/classification/WPB_rf/confusion.csv", "WPB RF confusion"),
+    "ci_hhi": ("hhi/compare/ci.csv", "optional: bootstrap CIs incl. pooled L1O"),
+    "dataset_prov_hhi": ("hhi/dataset.parquet.prov.json",
+                         "optional: dataset provenance (training rate)"),
+    "repeated_splits_claims_hhi": ("tables/repeated_splits_claims_hhi.csv",
+                                   "optional: claims over K trial splits (needs the next two)"),
+    "repeated_splits_summary_hhi": ("tables/repeated_splits_summary_hhi.csv",
+                                    "accuracy/BER over the K splits"),
+    "repeated_splits_hhi": ("tables/repeated_splits_hhi.csv", "runs of the K splits"),
+    "rate_sensitivity_hhi": ("tables/rate_sensitivity_hhi.csv",
+                             "optional: training-rate sensitivity"),
+    "label_ablation_hhi": ("tables/label_ablation_hhi.csv", "optional: label-source ablation"),
+    "segmentation_agreement_hhi": ("tables/segmentation_agreement_hhi.csv",
+                                   "optional: segmentation vs ground truth"),
+    # Chapter 3 (gate: ci_hri)
+    "ci_hri": ("hri/compare/ci.csv", "bootstrap CIs of the pHRI forest"),
+    "metrics_hri": ("hri/classification/WPB_rf/metrics.json", "pHRI WPB RF metrics"),
+    "task_metrics_hri": ("tables/task_metrics_hri.csv",
+                         "optional: validation task metrics (needs tukey/anova)"),
+    "tukey_hri": ("tables/tukey_hri.csv", "Tukey HSD over C1-C3"),
+    "anova_hri": ("tables/anova_hri.csv", "one-way ANOVA"),
+    "rm_anova_hri": ("tables/rm_anova_hri.csv", "optional: repeated-measures ANOVA"),
+    "tukey_oracle_hri": ("tables/tukey_oracle_hri.csv", "optional: Tukey incl. C3_oracle"),
+    "online_quality_hri": ("tables/online_quality_hri.csv",
+                           "optional: online classification in the loop"),
+}
+
+
+def inputs_from_results(results: str | Path) -> dict[str, Path]:
+    """Role -> path of every :data:`INPUTS` file present under ``results`` (the workflow's
+    layout), for a comparison of a whole results folder by hand."""
+    root = Path(results)
+    return {role: root / rel for role, (rel, _) in INPUTS.items() if (root / rel).is_file()}
+
+
+def check_inputs(inputs: Mapping[str, str | Path]) -> dict[str, Path]:
+    """``inputs`` as role -> Path; an unknown role or a missing file is a one-line error."""
+    out = {}
+    for role, path in inputs.items():
+        if role not in INPUTS:
+            raise ValueError(f"paper-comparison: --input {role}=...: unknown role. Fix: use "
+                             f"one of {', '.join(INPUTS)}.")
+        if not Path(path).is_file():
+            raise ValueError(f"{path}: paper-comparison input {role}: file not found. Fix: "
+                             "give an existing file or leave the role out.")
+        out[role] = Path(path)
+    return out
+
+
+def _path(inputs: Mapping[str, Path], role: str) -> Path:
+    """The file of ``role``; a role a section needs but was not given is a one-line error."""
+    if role not in inputs:
+        raise ValueError(f"paper-comparison: input {role} ({INPUTS[role][1]}) is needed but "
+                         f"was not given. Fix: pass --input {role}=<results>/{INPUTS[role][0]}.")
+    return inputs[role]
+
+
+def _read(inputs: Mapping[str, Path], role: str, **kw) -> pd.DataFrame:
+    """The CSV of ``role`` (:func:`_path`)."""
+    return pd.read_csv(_path(inputs, role), **kw)
+
 
 #: Default significance level of the Chapter 3 statements: config ``statistics.alpha``
 #: (the CLI passes the configured value; this default only serves direct library calls).
@@ -29,12 +110,13 @@ def _verdict(ok: bool | None) -> str:
     return {True: "holds", False: "does not hold", None: "not testable"}[ok]
 
 
-def hhi_section(ref: dict, tables: Path, ci_pct: str = "95%") -> list[str]:
-    """Chapter 2 part; ``ci_pct`` labels the bootstrap intervals (``bootstrap.level``)."""
-    cls = pd.read_csv(tables / "classification_hhi.csv").set_index("run")
-    loso = pd.read_csv(tables / "loso_hhi.csv").set_index("run")
-    mdi = pd.read_csv(tables / "mdi_ranking_hhi.csv")
-    mcn = pd.read_csv(tables / "mcnemar_hhi.csv")
+def hhi_section(ref: dict, inputs: Mapping[str, Path], ci_pct: str = "95%") -> list[str]:
+    """Chapter 2 part from the ``*_hhi`` roles of ``inputs``; ``ci_pct`` labels the
+    bootstrap intervals (``bootstrap.level``)."""
+    cls = _read(inputs, "classification_hhi").set_index("run")
+    loso = _read(inputs, "loso_hhi").set_index("run")
+    mdi = _read(inputs, "mdi_ranking_hhi")
+    mcn = _read(inputs, "mcnemar_hhi")
     lines = ["## Chapter 2 (pHHI): accuracy and BER", "",
              f"| run | paper acc. (%) | ours acc. (%) | {ci_pct} CI | paper BER | ours BER "
              f"| {ci_pct} CI |",
@@ -55,9 +137,8 @@ def hhi_section(ref: dict, tables: Path, ci_pct: str = "95%") -> list[str]:
         f"{lm['accuracy_pct']:.2f} ± {lm['accuracy_pct_sd']:.2f} | — | "
         f"{ref['loso_WPB']['ber']:.3f} | {lm['ber']:.3f} ± {lm['ber_sd']:.3f} | — |"
     )
-    ci_path = tables.parent / "hhi" / "compare" / "ci.csv"
-    if ci_path.exists():
-        ci = pd.read_csv(ci_path).set_index("run")
+    if "ci_hhi" in inputs:
+        ci = _read(inputs, "ci_hhi").set_index("run")
         if "L1O_pooled" in ci.index:
             r = ci.loc["L1O_pooled"].add_prefix("ci_")
             lines.append(
@@ -103,8 +184,7 @@ def hhi_section(ref: dict, tables: Path, ci_pct: str = "95%") -> list[str]:
                      (claim, "all pairs")))
     conf = {}
     for s in ("FSB", "FPB", "WPB"):
-        c = pd.read_csv(tables.parent / "hhi" / "classification" / f"{s}_rf" / "confusion.csv")
-        c = c.set_index("true")
+        c = _read(inputs, f"confusion_{s}_hhi").set_index("true")
         conf[s] = 0.5 * (c.loc["HT", "HR"] + c.loc["HR", "HT"])
     rows.append((
         "Force-only sets confuse HT and HR", claims.force_sets_confuse(conf),
@@ -125,8 +205,8 @@ def hhi_section(ref: dict, tables: Path, ci_pct: str = "95%") -> list[str]:
         f"our top four: {', '.join(top4)}; paper: {', '.join(ref['mdi_top4'])}",
         ("Top four MDI features are torque features", None),
     ))
-    rep_path = tables / "repeated_splits_claims_hhi.csv"
-    rep = pd.read_csv(rep_path) if rep_path.exists() else None
+    rep = _read(inputs, "repeated_splits_claims_hhi") if "repeated_splits_claims_hhi" in \
+        inputs else None
     lines += ["", "## Chapter 2: qualitative claims", "",
               "Default split (the paper table) and K repeated trial splits (same rule in "
               "every split; `results/tables/repeated_splits_claims_hhi.csv`).", "",
@@ -134,7 +214,7 @@ def hhi_section(ref: dict, tables: Path, ci_pct: str = "95%") -> list[str]:
     for label, ok, evidence, key in rows:
         lines.append(f"| {label} | {_verdict(ok)} | {evidence} | {_repeated(rep, *key)} |")
     if rep is not None:
-        lines += robustness_section(tables, rep, ci_pct)
+        lines += robustness_section(inputs, rep, ci_pct)
     return lines
 
 
@@ -157,12 +237,13 @@ def _repeated(rep: pd.DataFrame | None, claim: str, criterion: str | None) -> st
     return text
 
 
-def robustness_section(tables: Path, rep: pd.DataFrame, ci_pct: str = "95%") -> list[str]:
+def robustness_section(inputs: Mapping[str, Path], rep: pd.DataFrame,
+                       ci_pct: str = "95%") -> list[str]:
     """Repeated splits, training rate and label source (beyond the paper)."""
     lines = []
-    summary = pd.read_csv(tables / "repeated_splits_summary_hhi.csv")
-    cls = pd.read_csv(tables / "classification_hhi.csv").set_index("run")
-    runs = pd.read_csv(tables / "repeated_splits_hhi.csv", dtype={"split": str})
+    summary = _read(inputs, "repeated_splits_summary_hhi")
+    cls = _read(inputs, "classification_hhi").set_index("run")
+    runs = _read(inputs, "repeated_splits_hhi", dtype={"split": str})
     k = int(summary["k"].max())
     n_test = len(str(runs["test_trials"].iloc[0]).split(","))
     lines += ["", f"## Chapter 2: {k} repeated trial splits", "",
@@ -182,18 +263,16 @@ def robustness_section(tables: Path, rep: pd.DataFrame, ci_pct: str = "95%") -> 
     splits = runs.drop_duplicates("split")[["split", "test_trials"]]
     lines += ["", "Test trials per split: " + "; ".join(
         f"{r.split}: {r.test_trials.replace(',', ' ')}" for r in splits.itertuples()) + "."]
-    rates = tables / "rate_sensitivity_hhi.csv"
-    if rates.exists():
-        rt = pd.read_csv(rates)
+    if "rate_sensitivity_hhi" in inputs:
+        rt = _read(inputs, "rate_sensitivity_hhi")
         lines += ["", "## Chapter 2: training-rate sensitivity (WPB, default split)", "",
                   f"| rate (Hz) | train / test samples | accuracy (%) | {ci_pct} CI | BER |",
                   "|---|---|---|---|---|"]
         lines += [f"| {r.rate_hz:g} | {r.n_train} / {r.n_test} | {r.accuracy_pct:.2f} | "
                   f"[{r.accuracy_pct_low:.2f}, {r.accuracy_pct_high:.2f}] | {r.ber:.3f} |"
                   for r in rt.itertuples()]
-    abl = tables / "label_ablation_hhi.csv"
-    if abl.exists():
-        ab = pd.read_csv(abl)
+    if "label_ablation_hhi" in inputs:
+        ab = _read(inputs, "label_ablation_hhi")
         lines += ["", "## Chapter 2: label-source ablation (twin only)", "",
                   "The same forests trained and tested on the twins' ground-truth segments "
                   "instead of the automatic segmentation (default split; the default "
@@ -204,9 +283,8 @@ def robustness_section(tables: Path, rep: pd.DataFrame, ci_pct: str = "95%") -> 
                   f"[{r.accuracy_pct_low:.2f}, {r.accuracy_pct_high:.2f}] | {r.ber:.3f} | "
                   + " / ".join(f"{getattr(r, f'recall_{c}'):.2f}" for c in
                                ("HT", "CT", "HR", "CR")) + " |" for r in ab.itertuples()]
-    seg = tables / "segmentation_agreement_hhi.csv"
-    if seg.exists():
-        sg = pd.read_csv(seg).rename(columns={"class": "behaviour"})
+    if "segmentation_agreement_hhi" in inputs:
+        sg = _read(inputs, "segmentation_agreement_hhi").rename(columns={"class": "behaviour"})
         lines += ["", "## Chapter 2: automatic segmentation vs the twins' ground truth", "",
                   "| class | recall | precision |", "|---|---|---|"]
         lines += [f"| {r.behaviour} | {r.recall:.3f} | {r.precision:.3f} |"
@@ -272,11 +350,10 @@ def _parking_lines(tm: pd.DataFrame) -> list[str]:
     return ["", line]
 
 
-def _oracle_lines(tables: Path) -> list[str]:
-    path = tables / "tukey_oracle_hri.csv"
-    if not path.exists():
+def _oracle_lines(inputs: Mapping[str, Path]) -> list[str]:
+    if "tukey_oracle_hri" not in inputs:
         return []
-    tk = pd.read_csv(path)
+    tk = _read(inputs, "tukey_oracle_hri")
     lines = ["", "C3_oracle (ours) against C3 and C1 (Tukey over all four conditions; "
              "A − B and p):", "", "| metric | scenario | C3_oracle − C3 | C3_oracle − C1 |",
              "|---|---|---|---|"]
@@ -290,11 +367,10 @@ def _oracle_lines(tables: Path) -> list[str]:
     return lines
 
 
-def _online_lines(tables: Path) -> list[str]:
-    path = tables / "online_quality_hri.csv"
-    if not path.exists():
+def _online_lines(inputs: Mapping[str, Path]) -> list[str]:
+    if "online_quality_hri" not in inputs:
         return []
-    oq = pd.read_csv(path)
+    oq = _read(inputs, "online_quality_hri")
     lines = ["", "### Online classification in the loop (ours, not in the paper)", "",
              "Against the twin's ground truth (`results/tables/online_quality_hri.csv`): "
              "decision accuracy = share of the voting buffer's decisions equal to the truth; "
@@ -342,16 +418,16 @@ def _online_lines(tables: Path) -> list[str]:
     return lines
 
 
-def hri_section(ref: dict, results: Path, alpha: float = DEFAULT_ALPHA,
+def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float = DEFAULT_ALPHA,
                 ci_pct: str = "95%") -> list[str]:
-    """Chapter 3 part; a Tukey p below ``alpha`` (``statistics.alpha``) is significant."""
-    tables = results / "tables"
+    """Chapter 3 part from the ``*_hri`` roles of ``inputs``; a Tukey p below ``alpha``
+    (``statistics.alpha``) is significant."""
     lines = ["", "## Chapter 3 (pHRI)", ""]
-    ci = pd.read_csv(results / "hri" / "compare" / "ci.csv").set_index("run")
+    ci = _read(inputs, "ci_hri").set_index("run")
     r = ci.loc["WPB_rf"]
     import json
 
-    m = json.loads((results / "hri/classification/WPB_rf/metrics.json").read_text())
+    m = json.loads(_path(inputs, "metrics_hri").read_text())
     p = ref["training_WPB"]
     lines += [f"| run | paper acc. (%) | ours acc. (%) | {ci_pct} CI | paper BER | ours BER "
               f"| {ci_pct} CI |",
@@ -359,10 +435,9 @@ def hri_section(ref: dict, results: Path, alpha: float = DEFAULT_ALPHA,
               f"| WH/CD/CP RF, WPB, 24/8 split | {p['accuracy']:.2f} | "
               f"{100 * m['accuracy']:.2f} | {_fmt_ci(r.add_prefix('ci_'), 'accuracy', 100)} | "
               f"{p['ber']:.3f} | {m['ber']:.3f} | {_fmt_ci(r.add_prefix('ci_'), 'ber', 1, 3)} |"]
-    metrics_path = tables / "task_metrics_hri.csv"
-    if not metrics_path.exists():
+    if "task_metrics_hri" not in inputs:
         return lines
-    tm = pd.read_csv(metrics_path)
+    tm = _read(inputs, "task_metrics_hri")
     means = tm.groupby("condition")[["F_H_AVE", "P_AVE"]].mean()
     oracle = "C3_oracle" in means.index
     lines += ["", "Reductions (mean over all validation trials of a condition; reduction of A "
@@ -377,7 +452,7 @@ def hri_section(ref: dict, results: Path, alpha: float = DEFAULT_ALPHA,
             if oracle:
                 row += f" {_reduction(means, metric, 'C3_oracle', other):.2f} |"
             lines.append(row)
-    tukey = pd.read_csv(tables / "tukey_hri.csv")
+    tukey = _read(inputs, "tukey_hri")
     lines += ["", "Significance statements of Section 3.2.2.1.1 (Tukey over C1–C3 as in the "
               f"paper, p < {alpha:g}):", "",
               "| metric | scenario | statement | ours: diff (A−B), p | verdict |",
@@ -401,9 +476,9 @@ def hri_section(ref: dict, results: Path, alpha: float = DEFAULT_ALPHA,
               "object stays below the threshold afterwards, so the 2-s parking wait is "
               "excluded); TCT = t_f − t_i."]
     lines += _parking_lines(tm)
-    lines += _oracle_lines(tables)
-    lines += _online_lines(tables)
-    lines += analysis_choice(tables, alpha)
+    lines += _oracle_lines(inputs)
+    lines += _online_lines(inputs)
+    lines += analysis_choice(inputs, alpha)
     return lines
 
 
@@ -416,12 +491,11 @@ def statement_holds(diff: float, p: float, rel: str, alpha: float) -> bool:
     return bool(p < alpha and (diff > 0) == (rel == ">"))
 
 
-def analysis_choice(tables: Path, alpha: float = DEFAULT_ALPHA) -> list[str]:
+def analysis_choice(inputs: Mapping[str, Path], alpha: float = DEFAULT_ALPHA) -> list[str]:
     """Which ANOVA fits the design, and whether the two analyses disagree (beyond paper);
-    significance is ``p < alpha``."""
-    one = pd.read_csv(tables / "anova_hri.csv")
-    rm_path = tables / "rm_anova_hri.csv"
-    rm = pd.read_csv(rm_path) if rm_path.exists() else pd.DataFrame()
+    significance is ``p < alpha``. Roles ``anova_hri`` and (optional) ``rm_anova_hri``."""
+    one = _read(inputs, "anova_hri")
+    rm = _read(inputs, "rm_anova_hri") if "rm_anova_hri" in inputs else pd.DataFrame()
     lines = ["", "### One-way vs repeated-measures ANOVA", ""]
     if "p_GG_corr" not in rm.columns:
         return lines + ["Repeated-measures ANOVA not available for this subject set "
@@ -442,24 +516,24 @@ def analysis_choice(tables: Path, alpha: float = DEFAULT_ALPHA) -> list[str]:
     return lines
 
 
-def ci_label(results: Path) -> str:
+def ci_label(inputs: Mapping[str, Path]) -> str:
     """``"95%"`` for intervals of ``level`` 0.95: the level the bootstrap tables record
-    (``classification.bootstrap.level``), 95% when no table has one."""
-    for study in ("hhi", "hri"):
-        path = results / study / "compare" / "ci.csv"
-        if path.exists():
-            levels = pd.read_csv(path).get("level")
+    (``classification.bootstrap.level``; roles ``ci_hhi``, ``ci_hri``), 95% when none has one."""
+    for role in ("ci_hhi", "ci_hri"):
+        if role in inputs:
+            levels = _read(inputs, role).get("level")
             if levels is not None and len(levels):
                 return f"{100 * float(levels.iloc[0]):g}%"
     return "95%"
 
 
-def paper_comparison(reference: str | Path, results: str | Path,
+def paper_comparison(reference: str | Path, inputs: Mapping[str, str | Path],
                      alpha: float = DEFAULT_ALPHA) -> str:
-    """The whole ``paper_comparison.md``; ``alpha`` is ``statistics.alpha``."""
+    """The whole ``paper_comparison.md`` from the files ``inputs`` (role -> path, roles of
+    :data:`INPUTS`; nothing else is read); ``alpha`` is ``statistics.alpha``."""
     ref = yaml.safe_load(Path(reference).read_text())
-    results = Path(results)
-    ci_pct = ci_label(results)
+    inputs = check_inputs(inputs)
+    ci_pct = ci_label(inputs)
     lines = [
         "# Paper comparison",
         "",
@@ -469,17 +543,16 @@ def paper_comparison(reference: str | Path, results: str | Path,
         "subject-clustered bootstrap intervals. Paper figures: `config/paper_reference.yaml`.",
         "",
     ]
-    if (results / "tables" / "classification_hhi.csv").exists():
-        prov = results / "hhi" / "dataset.parquet.prov.json"
-        if prov.exists():
+    if "classification_hhi" in inputs:
+        if "dataset_prov_hhi" in inputs:
             import json
 
-            rate = json.loads(prov.read_text())["config"].get("rate_hz")
+            rate = json.loads(inputs["dataset_prov_hhi"].read_text())["config"].get("rate_hz")
             lines += [f"Chapter 2 classifiers train and test on features decimated to "
                       f"{rate:g} Hz" if rate else "Chapter 2 classifiers use the full 1 kHz "
                       "stream", "(`classification.hhi.rate_hz`; features are computed at the "
                       "recording rate).", ""]
-        lines += hhi_section(ref["hhi"], results / "tables", ci_pct)
-    if (results / "hri" / "compare" / "ci.csv").exists():
-        lines += hri_section(ref["hri"], results, alpha, ci_pct)
+        lines += hhi_section(ref["hhi"], inputs, ci_pct)
+    if "ci_hri" in inputs:
+        lines += hri_section(ref["hri"], inputs, alpha, ci_pct)
     return "\n".join(lines) + "\n"
