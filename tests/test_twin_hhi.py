@@ -538,3 +538,17 @@ def test_truth_segments_touch_without_overlap(cfg):
     assert list(truth["behaviour"]) == ["CR", "HR"]
     assert truth["t_end"].iloc[0] == truth["t_start"].iloc[1] == t[100]
     assert truth["t_end"].iloc[1] == pytest.approx(t[-1] + 0.01)
+
+
+def test_the_twin_keeps_no_copies_of_the_schema_or_the_protocol():
+    """Raw columns/units come from hapsal.io.schema, behaviours and Table 2.1 from
+    hapsal.protocol, validation from hapsal.config (issue 14): no own copies."""
+    from hapsal.io.schema import CANONICAL_UNITS, required_columns
+
+    for name in ("BEHAVIOURS", "COLUMNS", "POSE_COLUMNS", "UNITS", "FT_CHANNELS", "_num",
+                 "_vec", "_get"):
+        assert not hasattr(hhi, name), name
+    assert hhi._COLUMNS == tuple(required_columns("hhi"))
+    assert hhi._UNITS["E_Tx"] == CANONICAL_UNITS["E_Tx"] == "N*m"
+    src = Path(hhi.__file__).read_text()
+    assert '"expected"]' not in src and 'get("expected")' not in src
