@@ -494,6 +494,46 @@ def hri_comparison_inputs():
     return out
 
 
+from hapsal.report.comparison import INPUTS as COMPARISON_ROLES
+
+
+def paper_comparison_inputs(wildcards):
+    """Role -> file of every input the paper comparison reads (the roles and their places
+    under results/: hapsal.report.comparison.INPUTS); the rule passes them by role."""
+    roles = []
+    if stage_on("chapter2"):
+        roles += [
+            *[f"{t}_hhi" for t in ("classification", "loso", "mdi_ranking", "mcnemar")],
+            *[f"confusion_{s}_hhi" for s in ("FSB", "FPB", "WPB")],
+            "ci_hhi",
+            "dataset_prov_hhi",
+            "segmentation_agreement_hhi",
+        ]
+        if HHI_SPLITS:
+            roles += [f"repeated_splits{n}_hhi" for n in ("_claims", "_summary", "")]
+        if RATE_RUNS:
+            roles.append("rate_sensitivity_hhi")
+        if ABLATION_SETS:
+            roles.append("label_ablation_hhi")
+    if chapter3_targets():
+        roles += [
+            "ci_hri",
+            "metrics_hri",
+            *[f"{t}_hri" for t in ("tukey", "rm_anova", "anova", "task_metrics")],
+        ]
+    paths = {r: f"results/{COMPARISON_ROLES[r][0]}" for r in roles}
+    if chapter3_targets():  # the Chapter 3 tables beyond the paper's own
+        role_of = {f"results/{rel}": r for r, (rel, _) in COMPARISON_ROLES.items()}
+        paths |= {role_of[p]: p for p in hri_comparison_inputs()}
+    return paths
+
+
+def role_args(input, *skip):
+    """``--input ROLE=PATH ...`` of a rule's named inputs (empty when there are none)."""
+    pairs = [f"{role}={path}" for role, path in input.items() if role not in skip]
+    return " ".join(["--input", *pairs]) if pairs else ""
+
+
 def hri_fig39_truth():
     """Ground truth beside the Fig. 3.9 trials (simulated subjects only): shaded there."""
     sim = set(subjects("hri", "validation", "simulated"))
