@@ -504,7 +504,7 @@ def paper_comparison_inputs(wildcards):
     if stage_on("chapter2"):
         roles += [
             *[f"{t}_hhi" for t in ("classification", "loso", "mdi_ranking", "mcnemar")],
-            *[f"confusion_{s}_hhi" for s in ("FSB", "FPB", "WPB")],
+            *[r for r in COMPARISON_ROLES if r.startswith("confusion_")],
             "ci_hhi",
             "dataset_prov_hhi",
             "segmentation_agreement_hhi",
