@@ -4,45 +4,8 @@
 
 rule paper_comparison:
     input:
+        unpack(paper_comparison_inputs),
         reference=config["paper_reference"],
-        hhi=(
-            [
-                "results/tables/classification_hhi.csv",
-                "results/hhi/dataset.parquet.prov.json",
-                "results/tables/segmentation_agreement_hhi.csv",
-                *robustness_targets(),
-                # read beside them (hapsal.report.comparison)
-                *[
-                    f"results/tables/{t}_hhi.csv"
-                    for t in ("loso", "mdi_ranking", "mcnemar")
-                ],
-                "results/hhi/compare/ci.csv",
-                *[f"{HHI_RUNS[f'{s}_rf']}/confusion.csv" for s in FEATURE_SETS],
-                *(
-                    [
-                        f"results/tables/repeated_splits{n}_hhi.csv"
-                        for n in ("", "_claims")
-                    ]
-                    if HHI_SPLITS
-                    else []
-                ),
-            ]
-            if stage_on("chapter2")
-            else []
-        ),
-        hri=(
-            [
-                "results/hri/compare/ci.csv",
-                "results/hri/classification/WPB_rf/metrics.json",
-                "results/tables/tukey_hri.csv",
-                "results/tables/rm_anova_hri.csv",
-                "results/tables/anova_hri.csv",
-                "results/tables/task_metrics_hri.csv",
-                *hri_comparison_inputs(),
-            ]
-            if chapter3_targets()
-            else []
-        ),
     output:
         report(
             "results/paper_comparison.md",
@@ -61,8 +24,9 @@ rule paper_comparison:
         runtime=5,
     params:
         alpha=config["statistics"]["alpha"],
+        inputs=lambda w, input: role_args(input, "reference"),
     shell:
-        "hapsal paper-comparison --reference {input.reference} --results results"
+        "hapsal paper-comparison --reference {input.reference} {params.inputs}"
         " --alpha {params.alpha} --out {output} > {log} 2>&1"
 
 
