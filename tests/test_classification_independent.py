@@ -15,11 +15,11 @@ from hapsal.classification.selection import mdi_ranking
 
 
 def test_claim_rules_at_their_boundaries():
-    assert claims.ALPHA == 0.05 and claims.LOSO_TOLERANCE_PCT == 5.0
+    assert claims.LOSO_TOLERANCE_PCT == 5.0
     assert claims.HT_HR_MIN_CONFUSION == 0.10
-    assert claims.beats(0.9, 0.8, 0.049) is True
-    assert claims.beats(0.9, 0.8, 0.05) is False  # p must be below alpha
-    assert claims.beats(0.8, 0.8, 0.001) is False  # equal accuracy does not beat
+    assert claims.beats(0.9, 0.8, 0.049, 0.05) is True
+    assert claims.beats(0.9, 0.8, 0.05, 0.05) is False  # p must be below alpha
+    assert claims.beats(0.8, 0.8, 0.001, 0.05) is False  # equal accuracy does not beat
     assert claims.beats(0.9, 0.8, 0.07, alpha=0.1) is True
     assert claims.loso_close(80.0, 85.0) is True and claims.loso_close(80.0, 75.0) is True
     assert claims.loso_close(80.0, 85.01) is False

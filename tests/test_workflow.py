@@ -152,3 +152,26 @@ def test_noop_benchmark_on_the_tiny_run(tiny_run: Path) -> None:
     assert res["metadata"]["files"] > 0
     assert (tiny_run / "config/test/subjects.tsv").read_text() == sheet  # edited a copy
     assert _dry_run_jobs(tiny_run) == {}  # the run itself is still complete
+
+
+def test_chapter2_claims_follow_statistics_alpha(tiny_run: Path, tmp_path: Path) -> None:
+    """The Chapter 2 claim verdicts of paper_comparison.md use `statistics.alpha` (issue 14,
+    point 3): recomputed here from the run's own accuracy and McNemar tables at two levels."""
+    from hapsal.cli import main
+
+    r = tiny_run / "results"
+    acc = pd.read_csv(r / "tables/classification_hhi.csv").set_index("run")["accuracy_pct"]
+    mcn = pd.read_csv(r / "tables/mcnemar_hhi.csv")
+    pairs = [("FPB", "FSB"), ("TPB", "TSB"), ("WPB", "WSB")]
+    pvals = [float(mcn[(mcn["a"] == f"{a}_rf") & (mcn["b"] == f"{b}_rf")]["pvalue"].iloc[0])
+             for a, b in pairs]
+    for alpha in (0.05, 0.5):
+        out = tmp_path / f"cmp_{alpha}.md"
+        main(["paper-comparison", "--reference", str(tiny_run / "config/paper_reference.yaml"),
+              "--results", str(r), "--alpha", str(alpha), "--out", str(out)])
+        line = next(ln for ln in out.read_text().splitlines()
+                    if ln.startswith("| Plane-based beats space-based"))
+        holds = all(acc[f"{a}_rf"] > acc[f"{b}_rf"] and p < alpha
+                    for (a, b), p in zip(pairs, pvals, strict=True))
+        assert f"McNemar p < {alpha:g} on the same" in line
+        assert line.split(" | ")[1] == ("holds" if holds else "does not hold")

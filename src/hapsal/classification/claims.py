@@ -16,9 +16,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-#: The shipped ``statistics.alpha``, only for callers that do not pass the configured level
-#: yet (report/comparison.py's Chapter 2 part); the pipeline passes ``statistics.alpha``.
-ALPHA = 0.05
 LOSO_TOLERANCE_PCT = 5.0
 HT_HR_MIN_CONFUSION = 0.10
 
@@ -30,7 +27,7 @@ PAIRS: dict[str, list[tuple[str, str]]] = {
 }
 
 
-def beats(acc_a: float, acc_b: float, pvalue: float, alpha: float = ALPHA) -> bool:
+def beats(acc_a: float, acc_b: float, pvalue: float, alpha: float) -> bool:
     """A beats B: higher accuracy and McNemar p < ``alpha`` (``statistics.alpha``)."""
     return bool(acc_a > acc_b and pvalue < alpha)
 

@@ -94,9 +94,6 @@ def _read(inputs: Mapping[str, Path], role: str, **kw) -> pd.DataFrame:
     return pd.read_csv(_path(inputs, role), **kw)
 
 
-#: Default significance level of the Chapter 3 statements: config ``statistics.alpha``
-#: (the CLI passes the configured value; this default only serves direct library calls).
-DEFAULT_ALPHA = 0.05
 
 
 def _fmt_ci(row: pd.Series, key: str, scale: float = 1.0, nd: int = 2) -> str:
@@ -110,9 +107,11 @@ def _verdict(ok: bool | None) -> str:
     return {True: "holds", False: "does not hold", None: "not testable"}[ok]
 
 
-def hhi_section(ref: dict, inputs: Mapping[str, Path], ci_pct: str = "95%") -> list[str]:
-    """Chapter 2 part from the ``*_hhi`` roles of ``inputs``; ``ci_pct`` labels the
-    bootstrap intervals (``bootstrap.level``)."""
+def hhi_section(ref: dict, inputs: Mapping[str, Path], alpha: float,
+                ci_pct: str = "95%") -> list[str]:
+    """Chapter 2 part from the ``*_hhi`` roles of ``inputs``; a McNemar p below ``alpha``
+    (``statistics.alpha``) is significant; ``ci_pct`` labels the bootstrap intervals
+    (``bootstrap.level``)."""
     cls = _read(inputs, "classification_hhi").set_index("run")
     loso = _read(inputs, "loso_hhi").set_index("run")
     mdi = _read(inputs, "mdi_ranking_hhi")
@@ -170,7 +169,7 @@ def hhi_section(ref: dict, inputs: Mapping[str, Path], ci_pct: str = "95%") -> l
 
     def pair_results(claim):
         res = [(a, b, mcnemar_p(f"{a}_rf", f"{b}_rf")) for a, b in claims.PAIRS[claim]]
-        return [claims.beats(acc[f"{a}_rf"], acc[f"{b}_rf"], p) for a, b, p in res], res
+        return [claims.beats(acc[f"{a}_rf"], acc[f"{b}_rf"], p, alpha) for a, b, p in res], res
 
     rows = []  # (claim, verdict, evidence, key in the repeated-split claims table)
     for claim, label in (("plane > space", "Plane-based beats space-based (FPB>FSB, TPB>TSB, "
@@ -179,7 +178,7 @@ def hhi_section(ref: dict, inputs: Mapping[str, Path], ci_pct: str = "95%") -> l
                           "(WSB>FSB,TSB; WPB>FPB,TPB)")):
         ok, res = pair_results(claim)
         rows.append((label, all(ok), f"each pair: higher accuracy and McNemar p < "
-                     f"{claims.ALPHA:g} on the same test samples; p = "
+                     f"{alpha:g} on the same test samples; p = "
                      + ", ".join(f"{p:.2g}" for *_, p in res),
                      (claim, "all pairs")))
     conf = {}
@@ -418,7 +417,7 @@ def _online_lines(inputs: Mapping[str, Path]) -> list[str]:
     return lines
 
 
-def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float = DEFAULT_ALPHA,
+def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float,
                 ci_pct: str = "95%") -> list[str]:
     """Chapter 3 part from the ``*_hri`` roles of ``inputs``; a Tukey p below ``alpha``
     (``statistics.alpha``) is significant."""
@@ -491,7 +490,7 @@ def statement_holds(diff: float, p: float, rel: str, alpha: float) -> bool:
     return bool(p < alpha and (diff > 0) == (rel == ">"))
 
 
-def analysis_choice(inputs: Mapping[str, Path], alpha: float = DEFAULT_ALPHA) -> list[str]:
+def analysis_choice(inputs: Mapping[str, Path], alpha: float) -> list[str]:
     """Which ANOVA fits the design, and whether the two analyses disagree (beyond paper);
     significance is ``p < alpha``. Roles ``anova_hri`` and (optional) ``rm_anova_hri``."""
     one = _read(inputs, "anova_hri")
@@ -528,7 +527,7 @@ def ci_label(inputs: Mapping[str, Path]) -> str:
 
 
 def paper_comparison(reference: str | Path, inputs: Mapping[str, str | Path],
-                     alpha: float = DEFAULT_ALPHA) -> str:
+                     alpha: float) -> str:
     """The whole ``paper_comparison.md`` from the files ``inputs`` (role -> path, roles of
     :data:`INPUTS`; nothing else is read); ``alpha`` is ``statistics.alpha``."""
     ref = yaml.safe_load(Path(reference).read_text())
@@ -552,7 +551,7 @@ def paper_comparison(reference: str | Path, inputs: Mapping[str, str | Path],
                       f"{rate:g} Hz" if rate else "Chapter 2 classifiers use the full 1 kHz "
                       "stream", "(`classification.hhi.rate_hz`; features are computed at the "
                       "recording rate).", ""]
-        lines += hhi_section(ref["hhi"], inputs, ci_pct)
+        lines += hhi_section(ref["hhi"], inputs, alpha, ci_pct)
     if "ci_hri" in inputs:
         lines += hri_section(ref["hri"], inputs, alpha, ci_pct)
     return "\n".join(lines) + "\n"
