@@ -43,7 +43,8 @@ LOCK = ROOT / "benchmarks" / "requirements-mutation.lock"
 MODULES: dict[str, list[str]] = {
     "torque": ["tests/test_torque.py", "tests/test_torque_independent.py"],
     "features": ["tests/test_features.py", "tests/test_features_independent.py"],
-    "statistics": ["tests/test_statistics.py", "tests/test_statistics_dof.py"],
+    "statistics": ["tests/test_statistics.py", "tests/test_statistics_dof.py",
+                   "tests/test_statistics_mutation_kills.py"],
     "classification": [
         "tests/test_classification.py",
         "tests/test_repeated_splits.py",
@@ -56,6 +57,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_hri_online_quality.py",
         "tests/test_voting_hops.py",
         "tests/test_hri_independent.py",
+        "tests/test_hri_mutation_kills.py",
     ],
     "segmentation": [
         "tests/test_segmentation.py",
@@ -64,6 +66,31 @@ MODULES: dict[str, list[str]] = {
         "tests/test_segmentation_branches.py",
     ],
 }
+
+# Parts of a package mutated in separate runs, so that each run fits the time there is on 2
+# shared cores (hri has ~1900 mutants): name -> (package, files). Each part uses its
+# package's test files and deselections; ``hri`` itself still runs the whole package.
+PARTS: dict[str, tuple[str, list[str]]] = {
+    "hri.control": ("hri", ["admittance.py", "apf.py", "target.py", "voting.py",
+                            "controller.py"]),
+    "hri.metrics": ("hri", ["task_metrics.py", "online_quality.py"]),
+    "hri.online": ("hri", ["online.py"]),
+}
+MODULES.update({name: MODULES[pkg] for name, (pkg, _) in PARTS.items()})
+
+# Tests left out of a module's mutation run only (they stay in the default suite), because a
+# faster test in the module's list covers the same code: the 100-tree forest of
+# test_hri_control.py costs ~10 s per mutant of hri/online.py (ONNX conversion), the 8-tree
+# forest of test_hri_mutation_kills.py ~1 s. See mutation_scores.md.
+DESELECT: dict[str, list[str]] = {
+    "hri": [
+        "tests/test_hri_control.py::test_numpy_forest_equals_sklearn_exactly",
+        "tests/test_hri_control.py::test_fast_forest_equals_sklearn",
+        "tests/test_hri_control.py::test_online_classifier_from_bundle",
+    ],
+}
+
+DESELECT.update({name: DESELECT[pkg] for name, (pkg, _) in PARTS.items() if pkg in DESELECT})
 
 STATUSES = ("killed", "survived", "timeout", "no tests", "skipped", "suspicious", "segfault")
 
@@ -80,12 +107,15 @@ def install() -> None:
 def _config(module: str) -> str:
     # The selection is the folder: test files added later are "new tests" to mutmut, so a
     # rerun with --resume re-tests only the affected mutants instead of starting over.
+    pkg, files = PARTS.get(module, (module, ["*"]))
+    mutate = ", ".join(f'"src/hapsal/{pkg}/{f}"' for f in files)
+    deselect = "".join(f', "--deselect", "{t}"' for t in DESELECT.get(module, []))
     return f"""[tool.mutmut]
 source_paths = ["src"]
-only_mutate = ["src/hapsal/{module}/*"]
+only_mutate = [{mutate}]
 do_not_mutate = ["src/hapsal/*/cli.py"]
 pytest_add_cli_args_test_selection = ["tests"]
-pytest_add_cli_args = ["-q", "-p", "no:cacheprovider", "-m", "not slow"]
+pytest_add_cli_args = ["-q", "-p", "no:cacheprovider", "-m", "not slow"{deselect}]
 also_copy = ["config", "workflow", "Snakefile", "docs", "profiles", "raw", "benchmarks"]
 
 [tool.pytest.ini_options]
@@ -214,7 +244,7 @@ def main(argv: list[str] | None = None) -> int:
             "other", "score", "cpu_s", "wall_s", "exit")
     rows = []
     print("\t".join(cols), flush=True)
-    for module in a.modules or list(MODULES):
+    for module in a.modules or [m for m in MODULES if m not in PARTS]:
         if a.report_only:
             row = report_module(module, a.workdir)
         else:
