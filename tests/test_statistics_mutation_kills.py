@@ -128,3 +128,39 @@ def test_subject_cells_keeps_scenarios_and_conditions_apart():
     assert len(cell) == 2 * 12
     es2 = cell[cell["scenario"] == "ES2"].set_index(["subject", "condition"])["TCT"]
     assert es2[("S2", "C1")] == pytest.approx(112.0) and es2[("S4", "C3")] == pytest.approx(107)
+
+
+# ------------------------------------------------------------------ input errors per layer
+def test_one_way_anova_errors_name_the_role_and_the_default_source():
+    from hapsal.statistics.anova import one_way_anova
+
+    cell = _cells()
+    with pytest.raises(ValueError, match=r"^input table: dv column 'V' not found"):
+        one_way_anova(cell, "V", "condition")
+    with pytest.raises(ValueError, match=r"^input table: between column 'g' not found"):
+        one_way_anova(cell, "TCT", "g")
+    with pytest.raises(ValueError, match=r"^input table: column 'TCT' must be numeric"):
+        one_way_anova(cell.assign(TCT=cell["TCT"].astype(str)), "TCT", "condition")
+    with pytest.raises(ValueError, match=r"^input table: between column 'condition' has 1 "
+                                         r"level\(s\); the ANOVA needs >= 2 groups$"):
+        one_way_anova(cell[cell["condition"] == "C2"], "TCT", "condition")
+
+
+def test_analyse_errors_name_the_role_and_the_given_source():
+    cell = _cells()
+    src = "results/hri/task_metrics.csv"
+    cases = [
+        (dict(dv="V", between="condition"), r"dv column 'V' not found"),
+        (dict(dv="TCT", between="g"), r"between column 'g' not found"),
+        (dict(dv="TCT", between="condition", within="cond", subject="subject"),
+         r"within column 'cond' not found"),
+        (dict(dv="TCT", between="condition", within="condition", subject="subj"),
+         r"subject column 'subj' not found"),
+    ]
+    for kw, msg in cases:
+        with pytest.raises(ValueError, match=rf"^{src}: {msg}"):
+            analyse(cell, source=src, **kw)
+    with pytest.raises(ValueError, match=rf"^{src}: column 'TCT' must be numeric"):
+        analyse(cell.assign(TCT="slow"), "TCT", "condition", source=src)
+    with pytest.raises(ValueError, match=rf"^{src}: between column 'condition' has 1 level"):
+        analyse(cell[cell["condition"] == "C1"], "TCT", "condition", source=src)
