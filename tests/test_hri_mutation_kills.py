@@ -383,3 +383,330 @@ def test_vote_default_window_20_hop_10_and_empty_majority():
     assert len(out) == 45 and out[44] == "CD"
     with pytest.raises(ValueError, match=r"^majority: empty window$"):
         majority([])
+
+
+# ------------------------------------------------------------------ controller (Fig. 3.3)
+def _ctrl_params(**kw):
+    from hapsal.hri.controller import ControllerParams
+
+    base = dict(n=3, theta_thr=0.08, boundary_radius_m=1.0, base_xy=(0.0, 0.0),
+                vote_window=2, vote_hop=1, fatt_ramp_s=1.0, dt=0.25)  # ramp step 0.25 exact
+    return ControllerParams(**{**base, **kw})
+
+
+def _push(ctrl, F_xy, Q=(0.0, 0.0), n=1, oracle=0):
+    F = np.array([F_xy[0], F_xy[1], 0.0])
+    for _ in range(n):
+        v = ctrl.step(F, np.zeros(3), -F, np.zeros(3), np.asarray(Q, float), oracle_code=oracle)
+    return v
+
+
+def test_controller_constructor_messages_and_defaults():
+    from hapsal.hri.controller import POLICIES, ControllerParams, RobotController
+
+    assert POLICIES == ("follower", "fixed", "assigned", "adaptive", "oracle")
+    p = ControllerParams()
+    assert (p.K_A, p.tau_A, p.n, p.theta_thr, p.d_t, p.d_s, p.xi) == (
+        0.0167, 0.054, 30, 0.08, 0.08, 0.04, 125.0)
+    assert (p.vote_window, p.vote_hop, p.fatt_ramp_s, p.boundary_radius_m) == (20, 10, 0.5, 0.65)
+    assert p.dt == 1 / 125 and p.base_xy == (0.0, 0.0) and p.estimator_min_force_N == 0.0
+    with pytest.raises(ValueError, match=r"^RobotController: unknown policy 'leader'; use one "
+                                         r"of \('follower', 'fixed', 'assigned', 'adaptive', "
+                                         r"'oracle'\)$"):
+        RobotController(p, "leader")
+    for pol in ("fixed", "assigned"):
+        with pytest.raises(ValueError, match=rf"^RobotController: policy '{pol}' needs a "
+                                             r"target \(xy\)$"):
+            RobotController(p, pol)
+    with pytest.raises(ValueError, match=r"^RobotController: policy 'adaptive' \(C3\) needs "
+                                         r"classifier \(hapsal\.hri\.online\.OnlineClassifier"):
+        RobotController(p, "adaptive")
+    RobotController(p, "oracle")  # the oracle needs no classifier
+    tgt = np.array([0.3, -0.2, 0.9])
+    c = RobotController(p, "assigned", target=tgt)
+    tgt[0] = 5.0  # the controller keeps its own xy copy
+    assert c.assigned.tolist() == [0.3, -0.2]
+
+
+def test_controller_reset_clears_a_used_controller():
+    from hapsal.hri.controller import RobotController
+
+    p = _ctrl_params()
+    c = RobotController(p, "oracle")
+    c.reset([0.1, 0.0, 0.5])
+    assert c.q_start.tolist() == [0.1, 0.0]
+    _push(c, (4.0, 0.0), Q=(0.1, 0.0), n=3)  # settles on the 3rd sample
+    assert c.mode == 1 and c.proactive_s == [0.5] and c.classifying
+    _push(c, (4.0, 0.0), Q=(0.1, 0.0), n=2, oracle=2)  # 2 CD codes -> processed CD
+    assert c.mode == 0 and c.ramping and c.follower_s == [1.0] and not c.classifying
+    c.reset(np.array([0.2, 0.0]))
+    assert (c.k, c.mode, c.target, c.scale, c.ramping, c.allow_estimate) == (
+        0, 0, None, 0.0, False, True)
+    assert (c.raw, c.proc, c.proactive_s, c.follower_s) == (0, 0, [], [])
+    assert c.q_start.tolist() == [0.2, 0.0] and not c.fatt.any() and c.fatt.shape == (2,)
+    assert c._voter.output is None and not c._estimator._buf
+    v = _push(c, (0.0, 0.0), Q=(0.2, 0.0))
+    assert not v.any()  # the admittance state was cleared too
+    fixed = RobotController(p, "fixed", target=(0.5, 0.0))
+    fixed.reset([0.0, 0.0])
+    assert fixed.mode == 1 and fixed.scale == 1.0 and fixed.proactive_s == [0.0]
+    assert not fixed.ramping and not fixed.classifying and fixed.target.tolist() == [0.5, 0.0]
+
+
+def test_controller_oracle_logs_codes_and_re_estimates_from_a_fresh_buffer():
+    from hapsal.hri.controller import RobotController
+
+    p = _ctrl_params()
+    c = RobotController(p, "oracle")
+    c.reset([0.0, 0.0])
+    _push(c, (4.0, 0.0), n=3)
+    assert c.mode == 1 and c.raw == 0 and c.proc == 0  # switch sample: classifier off
+    np.testing.assert_allclose(c.target, [1.0, 0.0])
+    _push(c, (4.0, 0.0), oracle=1)
+    assert (c.raw, c.proc) == (1, 0)  # window of 2 not full yet
+    _push(c, (4.0, 0.0), oracle=3)
+    assert (c.raw, c.proc) == (3, 3)  # tie 1/3 -> the newer CP: follower for good
+    assert c.mode == 0 and not c.allow_estimate and c.follower_s == [1.0]  # k = 4
+    _push(c, (4.0, 0.0), n=20)
+    assert c.mode == 0 and c.proactive_s == [0.5]
+    # CD: re-estimate once the ramp has ended, from a fresh buffer of n = 3 samples (the
+    # same force direction as before, so stale angles would settle at once)
+    c.reset([0.0, 0.0])
+    _push(c, (4.0, 0.0), n=3)
+    _push(c, (4.0, 0.0), n=2, oracle=2)
+    assert c.mode == 0 and c.allow_estimate and c.ramping
+    scales = []
+    for _ in range(3):
+        _push(c, (4.0, 0.0))
+        scales.append((c.scale, c.target is None, c.ramping))
+    # scale 1 -> 0.75 (decision sample), then 0.5, 0.25, 0.0 exactly: target dropped at 0
+    assert scales == [(0.5, False, True), (0.25, False, True), (0.0, True, False)]
+    _push(c, (4.0, 0.0), n=2)  # 1st and 2nd angle of the fresh buffer
+    assert c.mode == 0
+    _push(c, (4.0, 0.0))
+    assert c.mode == 1 and len(c.proactive_s) == 2
+    np.testing.assert_allclose(c.target, [1.0, 0.0])
+
+
+def test_controller_ramp_scales_the_attractive_force():
+    from hapsal.hri.controller import RobotController
+
+    p = _ctrl_params(boundary_radius_m=0.5)
+    c = RobotController(p, "oracle")
+    c.reset([0.0, 0.0])
+    _push(c, (4.0, 0.0), n=3)
+    np.testing.assert_allclose(c.target, [0.5, 0.0])
+    np.testing.assert_allclose(c.fatt, [10.0 * 0.04 / 0.5, 0.0])  # at Q_START: m = d_s / l
+    _push(c, (4.0, 0.0), oracle=2)
+    _push(c, (4.0, 0.0), oracle=2)  # processed CD: scale 0.75 on the decision sample
+    np.testing.assert_allclose(c.fatt, [0.75 * 0.8, 0.0])
+    _push(c, (4.0, 0.0))
+    np.testing.assert_allclose(c.fatt, [0.5 * 0.8, 0.0])
+    # V_REF integrates F_H + F_ATT through the admittance (eq. 3.1)
+    a = math.exp(-p.dt / p.tau_A)
+    v0 = c._adm.y.copy()
+    v = _push(c, (4.0, 0.0))
+    np.testing.assert_allclose(v, a * v0 + p.K_A * (1 - a) * (np.array([4.0, 0.0]) + c.fatt))
+
+
+def test_controller_assigned_policy_never_classifies():
+    from hapsal.hri.controller import RobotController
+
+    clf = OnlineClassifier(_Scripted(["CD"]), feature_fn=lambda *w: np.zeros(30), window=2,
+                           hop=1)
+    c = RobotController(_ctrl_params(), "assigned", target=(0.4, 0.3), classifier=clf)
+    c.reset([0.0, 0.0])
+    _push(c, (4.0, 0.0), n=20)
+    assert c.mode == 1 and not c.classifying and clf.model.seen == []
+    assert c.target.tolist() == [0.4, 0.3] and c.q_start.tolist() == [0.0, 0.0]
+    ad = RobotController(_ctrl_params(), "adaptive", classifier=clf)
+    ad.reset([0.0, 0.0])
+    _push(ad, (4.0, 0.0), n=3)
+    assert ad.classifying
+    _push(ad, (4.0, 0.0), n=2)  # CD, CD -> processed CD
+    assert len(clf.model.seen) == 2 and ad.mode == 0 and (ad.raw, ad.proc) == (2, 2)
+
+
+# ------------------------------------------------------------------ online quality
+def _quality_trial():
+    """30 samples at dt = 0.1 s. Truth: CP 0-0.5 s, WH 0.5-2 s, CD 2-3 s. Proactive at 0.3 s
+    (sample 3) and 1.5 s (15); voting window 2, hop 3: votes at 5, 8, then the decision at 11
+    (a false CD: truth WH); votes at 17, 20, 23, then the decision at 26 (CD, right)."""
+    import pandas as pd
+
+    n = 30
+    i = np.arange(n)
+    mode = (((i >= 3) & (i <= 10)) | ((i >= 15) & (i <= 25))).astype(int)
+    pp = np.zeros(n, int)
+    pp[5:11] = 1
+    pp[11] = 2
+    pp[17:26] = 1
+    pp[26] = 2
+    raw = np.zeros(n, int)
+    raw[[4, 5, 16, 17]] = [3, 1, 1, 2]
+    table = pd.DataFrame({"time": i * 0.1, "ctrl_mode": mode, "ctrl_proc_pred": pp,
+                          "ctrl_raw_pred": raw, "ctrl_target_x": np.where(i == 29, 0.5, 0.8),
+                          "ctrl_target_y": 0.9})
+    truth = pd.DataFrame({"t_start": [0.0, 0.5, 2.0], "t_end": [0.5, 2.0, 3.0],
+                          "behaviour": ["CP", "WH", "CD"]})
+    meta = {"subject": "S2", "trial": "V07", "scenario": "ES3", "condition": "C3",
+            "human_targets": ["A", "B"], "geometry": {"targets": {"A": [0.5, 0.5]}},
+            "events": {"robot_proactive_s": [0.3, 1.5], "robot_follower_s": [1.1, 2.6]}}
+    return table, truth, meta
+
+
+def test_trial_online_quality_hand_worked_with_a_hop_that_does_not_divide_the_window():
+    from hapsal.hri.online_quality import trial_online_quality
+
+    table, truth, meta = _quality_trial()
+    q = trial_online_quality(table, truth, meta, window=2, hop=3)
+    assert (q["subject"], q["trial"], q["scenario"], q["condition"]) == ("S2", "V07", "ES3",
+                                                                          "C3")
+    # votes 5, 8, 11 | 17, 20, 23, 26 vs truth WH WH WH | WH CD CD CD: right 5, 8, 17, 26
+    assert (q["n_votes"], q["n_votes_correct"]) == (7, 4)
+    # WH samples 5..19, all after the first estimate; proactive in 5..10 and 15..19
+    assert (q["n_wh_after_estimate"], q["n_wh_after_estimate_proactive"]) == (15, 11)
+    # the CP run 0..4 starts before the robot is proactive: not counted; CD 20..29 detected
+    # by the switch at 2.6 s
+    assert (q["n_conflicts"], q["n_detected"]) == (1, 1)
+    assert q["latency_mean_s"] == pytest.approx(0.6)
+    assert (q["false_switches"], q["false_CD"], q["false_CP"]) == (1, 1, 0)
+    assert q["false_switch_delay_mean_s"] == pytest.approx(1.1 - 0.3)
+    assert q["t_estimate_s"] == 0.3 and q["estimated"] is True
+    assert q["target_error_m"] == pytest.approx(0.5)  # (0.8, 0.9) - (0.5, 0.5): 3-4-5
+    # hand-over: raw[4:6] = CP, WH and raw[16:18] = WH, CD
+    assert (q["handover_raw_n"], q["handover_raw_WH"], q["handover_raw_CD"],
+            q["handover_raw_CP"]) == (4, 2, 1, 1)
+    # without the raw log the hand-over windows are still counted, with no labels
+    q2 = trial_online_quality(table.drop(columns="ctrl_raw_pred"), truth, meta, 2, 3)
+    assert q2["handover_raw_n"] == 4 and q2["handover_raw_WH"] == q2["handover_raw_CD"] == 0
+    # a first estimate after the table's end: the last logged target is used
+    late = {**meta, "events": {"robot_proactive_s": [5.0], "robot_follower_s": []}}
+    assert trial_online_quality(table, truth, late, 2, 3)["target_error_m"] == \
+        pytest.approx(0.4)
+
+
+def test_trial_online_quality_edges():
+    import pandas as pd
+
+    from hapsal.hri.online_quality import trial_online_quality
+
+    table, truth, meta = _quality_trial()
+    # a switch exactly one sample after a conflict run ends is not a detection of it
+    run = pd.DataFrame({"t_start": [0.0, 2.0, 2.5], "t_end": [2.0, 2.5, 3.0],
+                        "behaviour": ["WH", "CD", "WH"]})
+    q = trial_online_quality(table, run, {**meta, "events": {
+        "robot_proactive_s": [0.3, 1.5], "robot_follower_s": [1.1, 2.5 + 1e-12]}}, 2, 3)
+    assert (q["n_conflicts"], q["n_detected"]) == (1, 0) and math.isnan(q["latency_mean_s"])
+    # a switch at the conflict's first sample has latency 0
+    q = trial_online_quality(table, run, {**meta, "events": {
+        "robot_proactive_s": [0.3, 1.5], "robot_follower_s": [2.0]}}, 2, 3)
+    assert q["n_detected"] == 1 and q["latency_mean_s"] == pytest.approx(0.0, abs=1e-12)
+    # a false switch with no proactive switch before it: counted, delay unknown
+    q = trial_online_quality(table, run, {**meta, "events": {
+        "robot_proactive_s": [1.5], "robot_follower_s": [0.8]}}, 2, 3)
+    assert q["false_switches"] == 1 and math.isnan(q["false_switch_delay_mean_s"])
+    assert q["false_CD"] == 0 and q["false_CP"] == 0  # pp[8] is WH: neither CD nor CP
+    # no human target names or no logged target: no target error
+    assert math.isnan(trial_online_quality(table, truth, {**meta, "human_targets": []},
+                                           2, 3)["target_error_m"])
+    assert math.isnan(trial_online_quality(table.drop(columns="ctrl_target_x"), truth, meta,
+                                           2, 3)["target_error_m"])
+    for col in ("time", "ctrl_mode", "ctrl_proc_pred"):
+        with pytest.raises(ValueError, match=rf"^online quality: raw trial V07 has no column "
+                                             rf"'{col}'; it needs the controller log "
+                                             r"\(ctrl_\*\)$"):
+            trial_online_quality(table.drop(columns=col), truth, meta)
+
+
+def test_online_quality_tables_pool_the_trials(caplog):
+    import logging
+
+    from hapsal.hri.online_quality import online_quality_tables
+
+    table, truth, meta = _quality_trial()
+    other = {**meta, "trial": "V08"}
+    with caplog.at_level(logging.INFO, logger="hapsal.hri.online_quality"):
+        pooled, per_trial = online_quality_tables([(table, truth, meta), (table, truth, other)],
+                                                  window=2.0, hop=3.0)
+    assert list(per_trial["trial"]) == ["V07", "V08"] and (per_trial["n_votes"] == 7).all()
+    assert len(pooled) == 1 and pooled["trials"].iloc[0] == 2
+    assert pooled["pp_accuracy"].iloc[0] == pytest.approx(8 / 14)
+    assert "online-quality: 2 trial(s)" in caplog.messages
+
+
+# ------------------------------------------------------------------ task metrics stage
+def _torque_trial():
+    import pandas as pd
+
+    t = np.round(np.arange(0.0, 3.0 + 1e-9, 0.01), 10)
+    x = np.clip(t - 1.0, 0.0, 1.0) * 0.2  # 0.2 m/s from 1 to 2 s
+    return pd.DataFrame({"time": t, "pos_x": x, "pos_y": 0.0 * t, "F_H_x": 3.0,
+                         "F_H_y": -4.0})
+
+
+def test_object_frame_task_metrics_and_the_stage_table(caplog):
+    import logging
+
+    from hapsal.hri.task_metrics import object_frame_task_metrics as ofm
+    from hapsal.hri.task_metrics import task_metrics, task_metrics_table
+
+    tq = _torque_trial()
+    meta = {"subject": "S1", "trial": "V02", "scenario": "ES1", "condition": "C2",
+            "parked": False, "duration_s": 3.5}
+    m = ofm(tq, meta)
+    ref = task_metrics(tq["time"].to_numpy(), None, tq[["F_H_x", "F_H_y"]].to_numpy(),
+                       pos=tq[["pos_x", "pos_y"]].to_numpy())
+    for k, v in ref.items():
+        assert m[k] == pytest.approx(v, rel=1e-12), k
+    assert m["F_H_AVE"] == pytest.approx(5.0) and m["t_i"] == pytest.approx(1.0)
+    assert m["P_AVE"] == pytest.approx(3.0 * m["V_AVE"], rel=1e-9)
+    assert m["parked"] is False and m["duration_s"] == 3.5
+    # threshold_frac is passed on: half the cruise speed cuts the two half-speed kinks
+    m50 = ofm(tq, meta, threshold_frac=0.6)
+    assert m50["TCT"] == pytest.approx(0.98) and m50["V_AVE"] == pytest.approx(0.2)
+    meta2 = {**meta, "trial": "V03", "condition": "C1"}
+    with caplog.at_level(logging.INFO, logger="hapsal.hri.task_metrics"):
+        tab = task_metrics_table([(tq, meta), (tq, meta2)], threshold_frac=0.6,
+                                 metrics=ofm)
+    assert "task-metrics: 2 trial(s)" in caplog.messages
+    assert list(tab.columns[:4]) == ["subject", "trial", "scenario", "condition"]
+    assert list(tab["trial"]) == ["V02", "V03"] and list(tab["condition"]) == ["C2", "C1"]
+    assert tab["TCT"].tolist() == pytest.approx([0.98, 0.98])
+    assert tab["parked"].tolist() == [False, False]
+
+
+def test_task_metrics_table_defaults_to_raw_trials():
+    import pandas as pd
+
+    from hapsal.hri.task_metrics import task_metrics_table
+
+    tq = _torque_trial()
+    raw = pd.DataFrame({"time": tq["time"], "pos_x": tq["pos_x"], "pos_y": tq["pos_y"],
+                        "H_Fx": 3.0, "H_Fy": -4.0, "H_Fz": 7.0, "H_Tx": 0.0, "H_Ty": 0.0,
+                        "H_Tz": 0.0})
+    meta = {"subject": "S1", "trial": "V02", "scenario": "ES1", "condition": "C2",
+            "sensors": {"H": {"position_m": [0.1, 0.0, 0.0],
+                              "rotation_sensor_to_object": np.eye(3).tolist()}}}
+    tab = task_metrics_table([(raw, meta)])
+    assert len(tab) == 1 and tab["F_H_AVE"].iloc[0] == pytest.approx(5.0)  # xy only
+    assert tab["t_i"].iloc[0] == pytest.approx(1.0) and bool(tab["parked"].iloc[0]) is True
+    assert tab["duration_s"].iloc[0] == pytest.approx(3.0)
+    assert task_metrics_table([(raw, meta)], threshold_frac=0.6)["TCT"].iloc[0] == \
+        pytest.approx(0.98)
+
+
+def test_task_metrics_empty_and_park_cap_on_a_sample():
+    from hapsal.hri.task_metrics import task_metrics
+
+    m = task_metrics(np.zeros(0), np.zeros((0, 2)), np.zeros((0, 3)))
+    assert len(m) == 6 and all(math.isnan(v) for v in m.values())
+    t = np.arange(11) * 0.5
+    V = np.zeros((11, 2))
+    V[2:9, 0] = 1.0  # moving from 1.0 s to 4.0 s
+    F = np.ones((11, 2))
+    # cap at 5.0 - 1.5 = 3.5 s, exactly a sample: t_f = 3.5
+    m = task_metrics(t, V, F, park_wait_s=1.5)
+    assert (m["t_i"], m["t_f"], m["TCT"]) == (1.0, 3.5, 2.5)
+    m = task_metrics(t, V, F, park_wait_s=1.4)  # 3.6 s: the last sample before it, 3.5 s
+    assert m["t_f"] == 3.5
