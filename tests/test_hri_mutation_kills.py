@@ -586,6 +586,7 @@ def test_trial_online_quality_hand_worked_with_a_hop_that_does_not_divide_the_wi
         pytest.approx(0.4)
 
 
+@pytest.mark.filterwarnings("ignore:Mean of empty slice:RuntimeWarning")  # all-NaN delays
 def test_trial_online_quality_edges():
     import pandas as pd
 
