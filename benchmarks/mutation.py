@@ -12,6 +12,10 @@ added or changed test files touch.
     .venv/bin/python benchmarks/mutation.py --install          # mutmut into .venv (hashes)
     .venv/bin/python benchmarks/mutation.py                    # all modules
     .venv/bin/python benchmarks/mutation.py torque statistics  # some modules
+    .venv/bin/python benchmarks/mutation.py hri.control hri.metrics hri.online  # hri in parts
+
+``PARTS`` splits a large package into runs that each fit the time there is; ``DESELECT``
+leaves slow tests out of one module's runs when a faster test covers the same code.
 
 Output: a table (module, mutants, killed, survived, timeout, other, score, cpu_s) printed and
 written to ``--out`` (default ``benchmarks/mutation_scores.tsv``), and one file per module
