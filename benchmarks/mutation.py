@@ -48,7 +48,7 @@ MODULES: dict[str, list[str]] = {
     "torque": ["tests/test_torque.py", "tests/test_torque_independent.py"],
     "features": ["tests/test_features.py", "tests/test_features_independent.py"],
     "statistics": ["tests/test_statistics.py", "tests/test_statistics_dof.py",
-                   "tests/test_statistics_mutation_kills.py"],
+                   "tests/test_statistics_mutation_kills.py", "tests/test_statistics_tables.py"],
     "classification": [
         "tests/test_classification.py",
         "tests/test_repeated_splits.py",

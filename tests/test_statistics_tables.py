@@ -1,0 +1,33 @@
+"""Column layout of the ANOVA tables (what ``hapsal anova`` writes to anova.csv).
+
+A stray ``index`` column (``reset_index`` keeping the old index) would shift every column of
+the written CSV; the hand table is the one of ``test_statistics_dof.py`` (F = 183/13).
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from hapsal.statistics.anova import analyse, one_way_anova
+
+MEANS = {"S1": (10, 8, 6), "S2": (12, 9, 6), "S3": (11, 10, 9), "S4": (13, 9, 7)}
+
+
+def _cells() -> pd.DataFrame:
+    return pd.DataFrame([{"subject": s, "condition": c, "TCT": float(m)}
+                         for s, means in MEANS.items()
+                         for c, m in zip(("C1", "C2", "C3"), means, strict=True)])
+
+
+def test_one_way_anova_columns_and_index():
+    a = one_way_anova(_cells(), "TCT", "condition")
+    assert list(a.columns) == ["Source", "ddof1", "ddof2", "F", "p_unc", "np2"]
+    assert list(a.index) == [0] and a["Source"].iloc[0] == "condition"
+    assert a["F"].iloc[0] == pytest.approx(183 / 13, rel=1e-12)
+    out = analyse(_cells(), "TCT", "condition", within="condition", subject="subject")
+    assert list(out["anova"].columns) == list(a.columns)
+    assert list(out["tukey"].columns[:4]) == ["A", "B", "mean_A", "mean_B"]
+    assert list(out["tukey"].index) == [0, 1, 2]
+    assert list(out["rm_anova"].columns) == ["Source", "ddof1", "ddof2", "F", "p_unc",
+                                             "p_GG_corr", "ng2", "np2", "eps"]
