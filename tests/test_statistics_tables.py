@@ -31,3 +31,20 @@ def test_one_way_anova_columns_and_index():
     assert list(out["tukey"].index) == [0, 1, 2]
     assert list(out["rm_anova"].columns) == ["Source", "ddof1", "ddof2", "F", "p_unc",
                                              "p_GG_corr", "ng2", "np2", "eps"]
+
+
+def test_tukey_default_effect_size_and_errors():
+    from hapsal.statistics.anova import tukey
+
+    cell = _cells()
+    tk = tukey(cell, "TCT", "condition")
+    assert "hedges" in tk.columns and len(tk) == 3
+    with pytest.raises(ValueError, match=r"^input table: dv column 'V' not found"):
+        tukey(cell, "V", "condition")
+    with pytest.raises(ValueError, match=r"^input table: between column 'g' not found"):
+        tukey(cell, "TCT", "g")
+    with pytest.raises(ValueError, match=r"^input table: column 'TCT' must be numeric"):
+        tukey(cell.assign(TCT="x"), "TCT", "condition")
+    with pytest.raises(ValueError, match=r"^input table: between column 'condition' has 1 "
+                                         r"level\(s\); the ANOVA needs >= 2 groups$"):
+        tukey(cell[cell["condition"] == "C3"], "TCT", "condition")
