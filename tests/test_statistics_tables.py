@@ -48,3 +48,26 @@ def test_tukey_default_effect_size_and_errors():
     with pytest.raises(ValueError, match=r"^input table: between column 'condition' has 1 "
                                          r"level\(s\); the ANOVA needs >= 2 groups$"):
         tukey(cell[cell["condition"] == "C3"], "TCT", "condition")
+
+
+def test_two_groups_are_enough_hand_worked():
+    """C1 vs C3 only: means 11.5 and 7, SS_between = 4 (2.25^2 + 2.25^2) = 40.5,
+    SS_within = 5 + 6 = 11, df (1, 6), F = 40.5 / (11 / 6) = 243/11."""
+    from hapsal.statistics.anova import tukey
+
+    two = _cells()[lambda d: d["condition"] != "C2"]
+    a = one_way_anova(two, "TCT", "condition").iloc[0]
+    assert (a["ddof1"], a["ddof2"]) == (1, 6)
+    assert a["F"] == pytest.approx(243 / 11, rel=1e-12)
+    tk = tukey(two, "TCT", "condition")
+    assert len(tk) == 1 and tk["diff"].iloc[0] == pytest.approx(4.5)
+    assert set(analyse(two, "TCT", "condition")) == {"anova", "tukey"}
+
+
+def test_missing_value_message_counts_rows_and_names_the_first():
+    cell = _cells()
+    cell.loc[[3, 7], "TCT"] = float("nan")
+    with pytest.raises(ValueError, match=r"^input table: 2 row\(s\) with missing values in "
+                                         r"\['TCT', 'condition'\] \(first data row 4\); drop "
+                                         r"or fill them before the ANOVA$"):
+        one_way_anova(cell, "TCT", "condition")
