@@ -62,6 +62,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_voting_hops.py",
         "tests/test_hri_independent.py",
         "tests/test_hri_mutation_kills.py",
+        "tests/test_hri_controller_state.py",
     ],
     "segmentation": [
         "tests/test_segmentation.py",
