@@ -64,6 +64,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_hri_mutation_kills.py",
         "tests/test_hri_controller_state.py",
         "tests/test_hri_online_quality_edges.py",
+        "tests/test_hri_online_exactness.py",
     ],
     "segmentation": [
         "tests/test_segmentation.py",
