@@ -70,3 +70,17 @@ def test_given_onnx_bytes_are_used_and_the_feature_message():
     assert str(e.value) == ("OnlineClassifier.from_bundle: features ['a', 'b', 'c', 'd', 'e'] "
                             "are not plane-based (WPB) metrics; the online loop computes only "
                             "the 30 WPB features -- train the C3 model on the WPB set")
+
+
+def test_onnx_graph_is_pinned_double_input_no_zipmap():
+    """The conversion pins opset 17 and a double input and leaves out ZipMap, so the bytes
+    (and the thresholds, kept in float64) do not change with the skl2onnx default."""
+    import onnx
+
+    rf, _ = _forest(2, False)
+    m = onnx.load_from_string(to_onnx_bytes(rf))
+    assert {o.domain: o.version for o in m.opset_import}[""] == 17
+    assert [n.op_type for n in m.graph.node] == ["TreeEnsembleClassifier"]  # no ZipMap
+    assert m.graph.input[0].type.tensor_type.elem_type == onnx.TensorProto.DOUBLE
+    assert [o.name for o in m.graph.output] == ["label", "probabilities"]
+    assert to_onnx_bytes(rf) == to_onnx_bytes(rf)  # deterministic bytes
