@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sklearn.ensemble import RandomForestClassifier
+from forest_data import synthetic_forest
 
 from hapsal.hri.admittance import AdmittanceFilter, FirstOrderLag, step_response
 from hapsal.hri.apf import apf_regime, attractive_force
@@ -127,14 +127,7 @@ def test_voting_buffer_hand_stream():
 # ------------------------------------------------------------------ online forest
 @pytest.fixture(scope="module")
 def forest():
-    rng = np.random.default_rng(1)
-    X = rng.normal(size=(900, 30))
-    X[:, 5] = np.round(X[:, 5], 1)  # repeated values: thresholds between close float32s
-    score = X[:, 0] + X[:, 1] * X[:, 2] + 0.5 * rng.normal(size=900)
-    y = np.array(["WH", "CD", "CP"])[(score > 0).astype(int) + (X[:, 3] > 0.8)]
-    rf = RandomForestClassifier(100, random_state=0, n_jobs=1).fit(X[:600], y[:600])
-    X_test = np.vstack([X[600:], X[:50]])  # unseen rows plus training rows (on thresholds)
-    return rf, X_test
+    return synthetic_forest(900, 600, 50, n_trees=100)  # unseen rows plus training rows
 
 
 def test_numpy_forest_equals_sklearn_exactly(forest):

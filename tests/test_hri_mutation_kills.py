@@ -14,6 +14,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from forest_data import synthetic_forest
 from sklearn.ensemble import RandomForestClassifier
 from sklearn.linear_model import LogisticRegression
 
@@ -24,13 +25,7 @@ from hapsal.hri.online import FastForest, NumpyForest, OnlineClassifier, label_c
 # ------------------------------------------------------------------ online forest
 @pytest.fixture(scope="module")
 def small_forest():
-    rng = np.random.default_rng(1)
-    X = rng.normal(size=(400, 30))
-    X[:, 5] = np.round(X[:, 5], 1)  # repeated values: samples exactly on thresholds
-    score = X[:, 0] + X[:, 1] * X[:, 2] + 0.5 * rng.normal(size=400)
-    y = np.array(["WH", "CD", "CP"])[(score > 0).astype(int) + (X[:, 3] > 0.8)]
-    rf = RandomForestClassifier(8, max_depth=7, random_state=0, n_jobs=1).fit(X[:250], y[:250])
-    return rf, np.vstack([X[250:], X[:40]])
+    return synthetic_forest(400, 250, 40, n_trees=8, max_depth=7)
 
 
 def test_numpy_forest_equals_sklearn_on_a_small_forest(small_forest):
