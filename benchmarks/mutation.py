@@ -9,7 +9,7 @@ is tested end to end and is being moved into the ``cli/`` package (issue 14, poi
 ``--resume`` keeps a module's previous results and re-tests only the mutants that newly
 added or changed test files touch.
 
-    .venv/bin/python benchmarks/mutation.py --install          # mutmut into .venv (hashes)
+    .venv/bin/python benchmarks/mutation.py --install          # only install mutmut (hashes)
     .venv/bin/python benchmarks/mutation.py                    # all modules
     .venv/bin/python benchmarks/mutation.py torque statistics  # some modules
 
@@ -17,7 +17,10 @@ Output: a table (module, mutants, killed, survived, timeout, other, score, cpu_s
 written to ``--out`` (default ``benchmarks/mutation_scores.tsv``), and one file per module
 ``<workdir>/<module>.survivors.txt`` naming each surviving mutant with its diff. ``score`` =
 (killed + timeout) / (mutants - skipped - not checked), as mutmut's own badge computes it
-(mutants without any covering test, ``no_tests``, count as not killed). ``cpu_s`` is
+(mutants without any covering test, ``no_tests``, count as not killed). ``score_excl`` is
+the same score with the documented equivalent survivors (``equivalent``: listed with their
+mutated line and the reason in ``benchmarks/mutation_equivalents.tsv``, and still showing
+that line) left out of the denominator. ``cpu_s`` is
 the user+system CPU time of the mutmut process tree (children included).
 
 The tool and the packages it needs beyond ``environment.lock`` are pinned with hashes in
@@ -38,11 +41,17 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 LOCK = ROOT / "benchmarks" / "requirements-mutation.lock"
+# Surviving mutants judged equivalent (module, mutant, mutated line, reason); see _equivalents.
+EQUIVALENTS = ROOT / "benchmarks" / "mutation_equivalents.tsv"
 
 # Module -> test files that exercise it (kept small so a module fits on 2 shared cores).
 MODULES: dict[str, list[str]] = {
     "torque": ["tests/test_torque.py", "tests/test_torque_independent.py"],
-    "features": ["tests/test_features.py", "tests/test_features_independent.py"],
+    "features": [
+        "tests/test_features.py",
+        "tests/test_features_independent.py",
+        "tests/test_features_mutation_kills.py",
+    ],
     "statistics": ["tests/test_statistics.py", "tests/test_statistics_dof.py"],
     "classification": [
         "tests/test_classification.py",
@@ -65,6 +74,14 @@ MODULES: dict[str, list[str]] = {
     ],
 }
 
+# Tests of a module's files left out of its mutation run: slow and about another module
+# (the figure test draws and hashes two figures, ~11 s, and checks the figures module).
+DESELECT: dict[str, list[str]] = {
+    "classification": [
+        "tests/test_repeated_splits.py::test_robustness_figures_are_written_and_reproducible",
+    ],
+}
+
 STATUSES = ("killed", "survived", "timeout", "no tests", "skipped", "suspicious", "segfault")
 
 
@@ -80,12 +97,13 @@ def install() -> None:
 def _config(module: str) -> str:
     # The selection is the folder: test files added later are "new tests" to mutmut, so a
     # rerun with --resume re-tests only the affected mutants instead of starting over.
+    deselect = "".join(f', "--deselect", "{t}"' for t in DESELECT.get(module, []))
     return f"""[tool.mutmut]
 source_paths = ["src"]
 only_mutate = ["src/hapsal/{module}/*"]
 do_not_mutate = ["src/hapsal/*/cli.py"]
 pytest_add_cli_args_test_selection = ["tests"]
-pytest_add_cli_args = ["-q", "-p", "no:cacheprovider", "-m", "not slow"]
+pytest_add_cli_args = ["-q", "-p", "no:cacheprovider", "-m", "not slow"{deselect}]
 also_copy = ["config", "workflow", "Snakefile", "docs", "profiles", "raw", "benchmarks"]
 
 [tool.pytest.ini_options]
@@ -148,10 +166,54 @@ def _count(d: Path) -> tuple[dict[str, int], list[tuple[str, str]]]:
     return counts, survivors
 
 
-def _row(module: str, counts: dict[str, int], cpu: float, wall: float, rc: int) -> dict:
+def _equivalents(module: str) -> dict[str, str]:
+    """``{mutant: mutated line}`` of the module's documented equivalent mutants.
+
+    A listed mutant counts as equivalent only while ``mutmut show`` still gives the same
+    mutated line, so a list made stale by a code change (mutant numbers shift) excludes
+    nothing instead of the wrong mutants.
+    """
+    if not EQUIVALENTS.exists():
+        return {}
+    out = {}
+    for line in EQUIVALENTS.read_text().splitlines()[1:]:
+        if line.strip() and not line.startswith("#"):
+            mod, name, mutated, _reason = line.split("\t")
+            if mod == module:
+                out[name] = mutated
+    return out
+
+
+def _mutated_line(diff: str) -> str:
+    """The first added line of a ``mutmut show`` diff, stripped."""
+    for line in diff.splitlines():
+        if line.startswith("+") and not line.startswith("+++"):
+            return line[1:].strip()
+    return ""
+
+
+def _survivors(module: str, d: Path, workdir: Path, survivors: list[tuple[str, str]]) -> int:
+    """Write ``<module>.survivors.txt``; return how many survivors are documented equivalents."""
+    equiv = _equivalents(module)
+    n_equiv = 0
+    with open(workdir / f"{module}.survivors.txt", "w") as fh:
+        for name, status in survivors:
+            diff = _mutmut(d, "show", name).stdout
+            is_equiv = status == "survived" and name in equiv \
+                and equiv[name] == _mutated_line(diff)
+            n_equiv += is_equiv
+            fh.write(f"## {name}: {status}{' (equivalent)' if is_equiv else ''}\n")
+            fh.write(diff + "\n")
+    return n_equiv
+
+
+def _row(module: str, counts: dict[str, int], cpu: float, wall: float, rc: int,
+         n_equiv: int = 0) -> dict:
     total = sum(counts.values())
     checked = total - counts["skipped"] - counts.get("not checked", 0)
     score = (counts["killed"] + counts["timeout"]) / checked if checked else float("nan")
+    rest = checked - n_equiv
+    score_excl = (counts["killed"] + counts["timeout"]) / rest if rest else float("nan")
     return {
         "module": module,
         "mutants": total,
@@ -163,6 +225,8 @@ def _row(module: str, counts: dict[str, int], cpu: float, wall: float, rc: int) 
         "other": total - sum(counts[k] for k in ("killed", "survived", "timeout", "no tests"))
         - counts.get("not checked", 0),
         "score": round(100 * score, 1),
+        "equivalent": n_equiv,
+        "score_excl": round(100 * score_excl, 1),
         "cpu_s": round(cpu, 1),
         "wall_s": round(wall, 1),
         "exit": rc,
@@ -178,18 +242,17 @@ def run_module(module: str, workdir: Path, max_children: int, resume: bool = Fal
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     (workdir / f"{module}.run.log").write_text(run.stdout + run.stderr)
     counts, survivors = _count(d)
-    with open(workdir / f"{module}.survivors.txt", "w") as fh:
-        for name, status in survivors:
-            fh.write(f"## {name}: {status}\n")
-            fh.write(_mutmut(d, "show", name).stdout + "\n")
+    n_equiv = _survivors(module, d, workdir, survivors)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return _row(module, counts, cpu, wall, run.returncode)
+    return _row(module, counts, cpu, wall, run.returncode, n_equiv)
 
 
 def report_module(module: str, workdir: Path) -> dict:
     """Counts of a run that was stopped part-way (``not_checked`` mutants were never run)."""
-    counts, _ = _count(workdir / module)
-    return _row(module, counts, float("nan"), float("nan"), -1)
+    d = workdir / module
+    counts, survivors = _count(d)
+    n_equiv = _survivors(module, d, workdir, survivors)
+    return _row(module, counts, float("nan"), float("nan"), -1, n_equiv)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -209,9 +272,11 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"unknown module(s) {unknown}; choose from {list(MODULES)}")
     if a.install:
         install()
+        if not a.modules:  # `--install` alone only installs (it used to run every module)
+            return 0
     a.workdir.mkdir(parents=True, exist_ok=True)
     cols = ("module", "mutants", "killed", "survived", "timeout", "no_tests", "not_checked",
-            "other", "score", "cpu_s", "wall_s", "exit")
+            "other", "score", "equivalent", "score_excl", "cpu_s", "wall_s", "exit")
     rows = []
     print("\t".join(cols), flush=True)
     for module in a.modules or list(MODULES):
