@@ -308,3 +308,241 @@ def test_load_annotation_values_and_classes(tmp_path):
     with pytest.raises(ValueError, match=re.escape("use one of ['HT', 'CT']")):
         load_annotation(_ann(tmp_path, "t_start,t_end,behaviour\n0,1,HR\n"),
                         classes=("HT", "CT"))
+
+
+# ------------------------------------------------------------------ pHRI events (3.2.1.2)
+from hapsal.segmentation import hri as H  # noqa: E402
+
+WHERE = "raw/hri/S01/T01.json"
+
+
+def _ev_error(field, problem, fix):
+    return _exact(f"{WHERE}: {field}: {problem}. Fix: {fix}.")
+
+
+def test_events_cfg_accepts_every_level_and_names_missing_keys():
+    ev = CFG["hri"]["events"]
+    for cfg in ({"segmentation": CFG}, CFG, CFG["hri"], ev):
+        assert H._events_cfg(cfg) == ev
+    with pytest.raises(ValueError, match=_exact(
+            "config segmentation.hri.events: missing key(s) ['smoothing_s']; add them to "
+            "config/sections/segmentation.yaml (see the defaults shipped there)")):
+        H._events_cfg({"hri": {"events": {"reaction_s": 0.3}}})
+
+
+def test_behaviour_units_after_a_wh_cp_pair():
+    assert H.behaviour_units(["WH", "CP", "CD"]) == [("WH", "CP"), ("CD",)]
+    assert H.behaviour_units(["CD", "WH", "CP"]) == [("CD",), ("WH", "CP")]
+
+
+def test_mode_switches_threshold_and_proactive_start():
+    t = [0.0, 0.1, 0.2, 0.3]
+    assert H.mode_switches(t, [1, 0, 0, 1]) == ([0.0, 0.3], [0.1])
+    assert H.mode_switches(t, [0, 0.5, 1, 1]) == ([0.2], [])  # 0.5 is not proactive
+
+
+def test_target_reached_time_boundaries():
+    t = np.array([0.0, 0.1, 0.2])
+    # distance exactly the tolerance counts as inside (the rectangle turns green)
+    pos = np.array([[1.0, 0.0], [0.5, 0.0], [0.5, 0.0]])
+    assert H.target_reached_time(t, pos, [0.0, 0.0], 0.5) == 0.1
+    # inside all along: the first sample
+    assert H.target_reached_time(t, np.zeros((3, 2)), [0.0, 0.0], 0.5) == 0.0
+    assert H.target_reached_time(t, pos[::-1], [0.0, 0.0], 0.4) is None
+
+
+def test_times_scalars_lists_and_errors():
+    fix = "write events.robot_follower_s as a list of times in s (since the start message)"
+    assert H._times(1.5, WHERE, "robot_follower_s") == (1.5,)
+    assert H._times([1.0, 1.0, 2], WHERE, "robot_follower_s") == (1.0, 1.0, 2.0)
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.robot_follower_s", "must be a list of times, got True", fix)):
+        H._times(True, WHERE, "robot_follower_s")
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.robot_follower_s", "must be a list of times, got 'soon'", fix)):
+        H._times("soon", WHERE, "robot_follower_s")
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.robot_follower_s", "must be a finite number of seconds, got nan", fix)):
+        H._times([1.0, float("nan")], WHERE, "robot_follower_s")
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.robot_follower_s", "times [2.0, 1.0] are not increasing", "sort them")):
+        H._times([2.0, 1.0], WHERE, "robot_follower_s")
+
+
+def _meta(**events):
+    return {"scenario": "TS1", "events": events}
+
+
+T4 = np.array([0.0, 0.25, 0.5])  # dt = 0.25 s (exact in binary); recording [0, 0.75] s
+
+
+def test_resolve_events_sources_and_defaults():
+    ev = H.resolve_events(_meta(), T4, where=WHERE)
+    assert (ev.start_s, ev.proactive_s, ev.follower_s, ev.switch_s, ev.reached_s,
+            ev.parked_s) == (0.0, (0.0,), (), None, None, 0.75)
+    assert ev.source == {"start_s": "trial_start", "robot_proactive_s": "assumed",
+                         "robot_follower_s": "assumed", "parked_s": "trial_end",
+                         "target_switch_s": "none", "target_reached_s": "none"}
+    ev = H.resolve_events(_meta(start_s=0.25, robot_proactive_s=[0.5], robot_follower_s=[],
+                                parked_s=0.75, target_reached_s=0.5), T4, where=WHERE)
+    assert (ev.start_s, ev.proactive_s, ev.parked_s, ev.reached_s) == (0.25, (0.5,), 0.75, 0.5)
+    assert ev.source == {"start_s": "logged", "robot_proactive_s": "logged",
+                         "robot_follower_s": "logged", "parked_s": "logged",
+                         "target_switch_s": "none", "target_reached_s": "logged"}
+
+
+def test_resolve_events_range_is_the_recording_plus_half_a_sample():
+    # [t_first - dt/2, t_last + dt/2] = [-0.125, 0.875] is accepted, a hair beyond is not
+    ev = H.resolve_events(_meta(start_s=-0.125, parked_s=0.875), T4, where=WHERE)
+    assert (ev.start_s, ev.parked_s) == (-0.125, 0.875)
+    fix = "log event times in s since the start message, within the trial"
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.start_s", "-0.126 s is outside the recording [0, 0.75] s", fix)):
+        H.resolve_events(_meta(start_s=-0.126), T4, where=WHERE)
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.parked_s", "0.876 s is outside the recording [0, 0.75] s", fix)):
+        H.resolve_events(_meta(parked_s=0.876), T4, where=WHERE)
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.robot_proactive_s", "0.9 s is outside the recording [0, 0.75] s", fix)):
+        H.resolve_events(_meta(robot_proactive_s=[0.9]), T4, where=WHERE)
+    # two samples: dt from their spacing; one sample: no spacing, the recording is [t, t]
+    ev = H.resolve_events(_meta(start_s=-0.125), T4[:2], where=WHERE)
+    assert ev.parked_s == 0.5
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.parked_s", "0.5 s is outside the recording [0, 0] s", fix)):
+        H.resolve_events(_meta(parked_s=0.5), T4[:1], where=WHERE)
+
+
+def test_resolve_events_errors_full_text():
+    with pytest.raises(ValueError, match=_ev_error(
+            "events", "must be an object, got [1.0]",
+            "write events as {start_s, robot_proactive_s, robot_follower_s, target_switch_s, "
+            "target_reached_s, parked_s}")):
+        H.resolve_events({"scenario": "TS1", "events": [1.0]}, T4, where=WHERE)
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.start_s", "must be a finite number of seconds, got 'x'",
+            "log the start message time in s")):
+        H.resolve_events(_meta(start_s="x"), T4, where=WHERE)
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.parked_s", "must be a finite number of seconds, got 'x'",
+            "log the end message time in s")):
+        H.resolve_events(_meta(parked_s="x"), T4, where=WHERE)
+    with pytest.raises(ValueError, match=_ev_error(
+            "events.parked_s", "0.25 s is not after start_s=0.25 s", "correct the logged times")):
+        H.resolve_events(_meta(start_s=0.25, parked_s=0.25), T4, where=WHERE)
+
+
+def test_robot_intervals_hand_worked():
+    def ev(pro, fol, parked=4.0):
+        return H.TrialEvents(0.0, tuple(pro), tuple(fol), None, None, parked, {})
+
+    # a repeated proactive mark changes nothing; the later follower mark still counts
+    assert H.robot_intervals(ev([1.0, 2.0], [3.0])) == [(0.0, 1.0, False), (1.0, 3.0, True),
+                                                        (3.0, 4.0, False)]
+    # proactive at the start: no empty follower interval; follower at parked: no empty tail
+    assert H.robot_intervals(ev([0.0], [4.0])) == [(0.0, 4.0, True)]
+
+
+def test_hri_smooth_is_centred_with_edges():
+    x = np.array([0.0, 0.0, 3.0, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(H._smooth(x, 3)[:, 0], [0, 1, 1, 1, 0, 0])
+    np.testing.assert_array_equal(H._smooth(x, 1)[:, 0], x)
+
+
+def _brute_cp_split(s, i0, i1, min_part, rising=True):
+    """Independent change point: the split minimising the two-level squared error."""
+    x = np.asarray(s[i0:i1], float)
+    n, m = x.size, max(1, int(min_part))
+    best = None
+    for k in range(m, n - m + 1):
+        a, b = x[:k].mean(), x[k:].mean()
+        if (b > a) if rising else (b < a):
+            sse = ((x[:k] - a) ** 2).sum() + ((x[k:] - b) ** 2).sum()
+            if best is None or sse < best[0] - 1e-9:
+                best = (sse, i0 + k, a)
+    return None if best is None else (best[1], best[2])
+
+
+def test_cp_split_matches_an_independent_least_squares_split():
+    rng = np.random.default_rng(3)
+    for trial in range(60):
+        n = int(rng.integers(2, 14))
+        s = np.round(rng.normal(size=n + 4), 2)
+        i0, i1 = 2, 2 + n
+        m, rising = int(rng.integers(1, 4)), bool(trial % 2)
+        got = H.cp_split(s, i0, i1, m, rising)
+        want = _brute_cp_split(s, i0, i1, m, rising)
+        if want is None:
+            assert got is None
+        else:
+            assert got[0] == want[0] and got[1] == pytest.approx(want[1])
+
+
+def test_cp_split_hand_worked_edges():
+    assert H.cp_split([0.0, 1, 1, 1, 1, 1], 0, 6, 1) == (1, 0.0)  # first admissible split
+    assert H.cp_split([0.0, 0, 0, 0, 0, 1], 0, 6, 1) == (5, 0.0)  # last admissible split
+    assert H.cp_split([0.0, 1], 0, 2, 1) == (1, 0.0)  # n == 2 min_part is enough
+    assert H.cp_split([0.0, 1, 1], 0, 3, 2) is None  # too short for two parts of 2
+    assert H.cp_split([2.0, 2, 2, 2], 0, 4, 1, rising=False) is None  # the mean never falls
+    assert H.cp_split([0, 0, 0, 1, 1, 1], 0, 6, 1, rising=False) is None
+    # only the window counts
+    assert H.cp_split([5.0, 0, 0, 1, 1, 9, 9], 1, 5, 1) == (3, 0.0)
+
+
+def test_rise_onset_after_the_last_sample_at_or_below_the_level():
+    assert H.rise_onset([0.0, 0.5, 1.0, 2.0], 0, 3, 0.5) == 2
+    assert H.rise_onset([9.0, 1.0, 2.0, 3.0], 1, 4, 0.0) == 1  # never low: the window start
+
+
+def test_cp_role_opposition_roles():
+    u = np.array([0.0, 1.0])
+    f_h = np.array([[0.0, 4.0], [0.0, -2.0]])
+    f_r = np.array([[0.0, -3.0], [0.0, 5.0]])
+    # robot nearer: the human drives on (far), the robot holds back: min(F_H.u, -F_R.u)
+    np.testing.assert_array_equal(H.cp_role_opposition(f_h, f_r, u, True), [3.0, -5.0])
+    # human nearer: min(F_R.u, -F_H.u)
+    np.testing.assert_array_equal(H.cp_role_opposition(f_h, f_r, u, False), [-4.0, 2.0])
+
+
+# robot target 1 m along x, human target 2 m along y (from Q_START = (1, 1)): robot nearer
+Q0 = np.array([1.0, 1.0])
+NEAR_X, FAR_Y = np.array([2.0, 1.0]), np.array([1.0, 3.0])
+
+
+def test_robot_parking_onset_hand_worked_in_its_window():
+    v = np.array([0.0, 1, 2, 2, 2, 0, 0, 0, 3, 3, 3])
+    f = np.array([5.0, 4, 3, 1, 2, 4, 4, 4, 0, 0, 0])
+    # window [0, 8): the object comes to rest at 5; speed peak at 2; lowest push in [2, 5) at 3
+    assert H.robot_parking_onset(v, f, 0, 8, 2) == 3
+    assert H.robot_parking_onset(np.full(8, 1.0), f[:8], 0, 8, 2) is None
+
+
+def test_wh_cp_onset_robot_nearer_uses_the_speed_towards_the_far_target():
+    vy = np.array([0.0, 1, 2, 2, 2, 0, 0, 0, 3, 3, 3])
+    vx = np.array([0.0, 0, 0, 0, 0, 5, 5, 5, 0, 0, 0])  # across u: must not matter
+    f_y = np.array([5.0, 4, 3, 1, 2, 4, 4, 4, 0, 0, 0])
+    sig = {"vel": np.stack([vx, vy], 1), "f_h": np.stack([np.zeros(11), f_y], 1),
+           "f_r": np.zeros((11, 2))}
+    assert H.wh_cp_onset(sig, Q0, NEAR_X, FAR_Y, 0, 8, 2) == 3
+
+
+def test_wh_cp_onset_human_nearer_uses_the_role_opposition():
+    f_r_y = np.array([1.0, 1, 1, 5, 5, 5, 5, 5, -9, -9])
+    f_h_y = np.array([1.0, 1, 1, -5, -5, -5, -5, -5, 9, 9])
+    f_x = np.array([0.0, 0, 0, 0, 0, 0, 0, 0, 0, 0])
+    sig = {"f_h": np.stack([f_x + 3.0 * (np.arange(10) > 5), f_h_y], 1),
+           "f_r": np.stack([f_x, f_r_y], 1), "vel": np.zeros((10, 2))}
+    # human target near (x), robot target far (y): s = min(F_R.u, -F_H.u) = -1, -1, -1, 5, ...
+    assert H.wh_cp_onset(sig, Q0, FAR_Y, NEAR_X, 0, 8, 1) == 3
+    # equal distances: not robot-nearer (the human's branch)
+    assert H.wh_cp_onset(sig, Q0, np.array([1.0, 2.0]), NEAR_X, 0, 8, 1) == 3
+
+
+def test_target_xy_error_full_text():
+    with pytest.raises(ValueError, match=_ev_error(
+            "geometry.targets", "no position for target 'B', needed to find the parking "
+            "conflict", "write the Figure 3.5 target positions (robot base frame, m) as "
+            "geometry.targets")):
+        H._target_xy({"geometry": {"targets": {"A": [0, 0]}}}, "B", WHERE)
+    np.testing.assert_array_equal(H._target_xy({"geometry": {"targets": {"B": [1, 2]}}}, "B",
+                                               WHERE), [1.0, 2.0])
