@@ -75,11 +75,17 @@ MODULES: dict[str, list[str]] = {
     ],
 }
 
-# Tests of a module's files left out of its mutation run: slow and about another module
-# (the figure test draws and hashes two figures, ~11 s, and checks the figures module).
+# Slow end-to-end tests left out of a module's mutation run (each would run for every
+# mutant it covers): the figure test draws and hashes two figures (~11 s) and checks the
+# figures module; the two segmentation tests run the CLI in a subprocess / simulate a dyad
+# with the twin (~24 s each). The functions they reach have unit tests in the same files.
 DESELECT: dict[str, list[str]] = {
     "classification": [
         "tests/test_repeated_splits.py::test_robustness_figures_are_written_and_reproducible",
+    ],
+    "segmentation": [
+        "tests/test_segmentation_hri.py::test_cli_segments_with_events_and_rejects_a_bad_sidecar",
+        "tests/test_segmentation_conflicts.py::test_twin_ct_recalled_with_the_dyads_squeeze",
     ],
 }
 
