@@ -13,7 +13,7 @@ added or changed test files touch.
     .venv/bin/python benchmarks/mutation.py                    # all modules
     .venv/bin/python benchmarks/mutation.py torque statistics  # some modules
 
-Output: a table (module, mutants, killed, survived, timeout, other, score, cpu_s) printed and
+Output: a table (module, mutants, killed, survived, ..., score, score_excl, cpu_s) printed and
 written to ``--out`` (default ``benchmarks/mutation_scores.tsv``), and one file per module
 ``<workdir>/<module>.survivors.txt`` naming each surviving mutant with its diff. ``score`` =
 (killed + timeout) / (mutants - skipped - not checked), as mutmut's own badge computes it
