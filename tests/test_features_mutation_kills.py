@@ -25,7 +25,8 @@ from hapsal.features.metrics import (
     space_based_metrics,
 )
 from hapsal.features.sets import all_feature_names, check_partners, feature_set
-from hapsal.features.table import _class_counts, build_labelled_table, labelled_block
+from hapsal.features.table import build_labelled_table, labelled_block
+from hapsal.io.feature_tables import class_counts
 
 Z = [0.0, 0.0, 0.0]
 
@@ -124,8 +125,8 @@ def test_build_labelled_table_rejects_non_finite_metrics(monkeypatch):
 
 
 def test_class_counts_sorted_and_empty():
-    assert _class_counts(pd.Series(["HT", "CR", "HT"])) == "CR=1, HT=2"
-    assert _class_counts(pd.Series([], dtype=object)) == "none"
+    assert class_counts(pd.Series(["HT", "CR", "HT"])) == "CR=1, HT=2"
+    assert class_counts(pd.Series([], dtype=object)) == "none"
 
 
 def test_package_exposes_table_functions_lazily():
