@@ -63,6 +63,9 @@ MODULES: dict[str, list[str]] = {
         "tests/test_repeated_splits.py",
         "tests/test_splits_guard.py",
         "tests/test_classification_independent.py",
+        "tests/test_stages.py",
+        "tests/test_twin_sensitivity.py",
+        "tests/test_decimate.py",
     ],
     "hri": [
         "tests/test_hri_control.py",
@@ -91,6 +94,13 @@ MODULES: dict[str, list[str]] = {
 DESELECT: dict[str, list[str]] = {
     "classification": [
         "tests/test_repeated_splits.py::test_robustness_figures_are_written_and_reproducible",
+        "tests/test_decimate.py::test_dataset_reads_each_trials_rate_from_its_feature_table",
+        # these recompile the library function from inspect.getsource (a planted leak),
+        # which under mutmut is the trampoline and fails to compile
+        "tests/test_splits_guard.py::test_trial_split_is_disjoint_by_trial_and_complete",
+        "tests/test_splits_guard.py::test_trial_ids_split_guard",
+        "tests/test_splits_guard.py::test_loso_split_guard",
+        "tests/test_splits_guard.py::test_repeated_splits_guard",
     ],
     "segmentation": [
         "tests/test_segmentation_hri.py::test_cli_segments_with_events_and_rejects_a_bad_sidecar",
