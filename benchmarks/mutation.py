@@ -66,6 +66,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_stages.py",
         "tests/test_twin_sensitivity.py",
         "tests/test_decimate.py",
+        "tests/test_classification_mutation_kills.py",
     ],
     "hri": [
         "tests/test_hri_control.py",

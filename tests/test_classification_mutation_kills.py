@@ -8,7 +8,11 @@ Expected values are worked by hand in the comments, not recomputed with the code
 
 from __future__ import annotations
 
+import logging
+import re
+import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -23,11 +27,36 @@ from hapsal.classification.evaluation import (
     evaluate,
     mcnemar_paired,
 )
-from hapsal.classification.models import make_classifier
-from hapsal.classification.repeated import claim_table, corrected_paired_ttest, split_summary
+from hapsal.classification.models import (
+    _stride_fraction,
+    decimate,
+    fit_predict,
+    loso_predictions,
+    loso_split,
+    make_classifier,
+    split_trial_ids,
+    split_trials,
+)
+from hapsal.classification.repeated import (
+    admissible_splits,
+    claim_table,
+    corrected_paired_ttest,
+    repeated_trial_splits,
+    split_summary,
+)
 from hapsal.classification.selection import forward_selection, mdi_ranking
 from hapsal.classification.splits import assert_disjoint
+from hapsal.classification.stage import (
+    build_dataset,
+    cap_train_rows,
+    compare_runs,
+    save_model_bundle,
+    train_eval,
+)
+from hapsal.segmentation.auto import EXPECTED_HHI
 from hapsal.twin import sensitivity as ts
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 # ------------------------------------------------------------ sensitivity: summary, table
@@ -509,3 +538,205 @@ def test_assert_disjoint_messages() -> None:
                                          r"dataset\. Fix: every row must be in exactly one "
                                          r"side of the split\.$"):
         assert_disjoint(["a"], ["b"], 3, "s")
+
+
+# ------------------------------------------------------------ repeated-split scheme
+def test_admissible_splits_limits_and_messages() -> None:
+    scen = {"T1": "s1", "T2": "s2", "T3": "s3"}
+    # X and Y occur in two trials each (must be on both sides), Z in one (need not)
+    exp = {"s1": ["X", "Y"], "s2": ["X"], "s3": ["Y", "Z"]}
+    assert admissible_splits(scen, exp, 1, "trials") == [["T1"]]
+    with pytest.raises(ValueError, match=r"^classification\.hhi\.repeated_splits\."
+                                         r"n_test_trials=3: must be at least 1 and below the "
+                                         r"number of trials \(3\)\.$"):
+        admissible_splits(scen, exp, 3, "trials")
+    with pytest.raises(ValueError, match=r"^repeated splits: scenario\(s\) \['s3'\] have no "
+                                         r"expected behaviours\.$"):
+        admissible_splits(scen, {"s1": ["X"], "s2": ["X"]}, 1, "trials")
+    with pytest.raises(ValueError, match=r"unknown; use one of one_repetition, trials\.$"):
+        admissible_splits(scen, exp, 1, "random")
+    # two scenarios performed twice, two test trials: exactly enough repeated scenarios
+    twice = {"T1": "a", "T2": "b", "T3": "a", "T4": "b"}
+    pool = admissible_splits(twice, {"a": ["X"], "b": ["Y"]}, 2, "one_repetition")
+    assert pool == [["T1", "T2"], ["T1", "T4"], ["T2", "T3"], ["T3", "T4"]]
+
+
+def test_repeated_trial_splits_defaults_and_limits() -> None:
+    import yaml
+
+    order = yaml.safe_load((ROOT / "config/config.yaml").read_text())["hhi"]["trial_order"]
+    scen = {f"T{i + 1:02d}": s for i, s in enumerate(order)}
+    assert repeated_trial_splits(scen, EXPECTED_HHI, 3, 5) == repeated_trial_splits(
+        scen, EXPECTED_HHI, 3, 5, "one_repetition", 4)
+    assert len(repeated_trial_splits(scen, EXPECTED_HHI, 1, 5)) == 1  # k = 1 is allowed
+    twice = {"T1": "a", "T2": "b", "T3": "a", "T4": "b"}
+    exp = {"a": ["X"], "b": ["Y"]}
+    every = repeated_trial_splits(twice, exp, 4, 0, "one_repetition", 2)  # k = the pool
+    assert sorted(every) == [["T1", "T2"], ["T1", "T4"], ["T2", "T3"], ["T3", "T4"]]
+    with pytest.raises(ValueError, match=r"^classification\.hhi\.repeated_splits\.k=0: scheme "
+                                         r"'one_repetition' with 2 test trials has 4 "
+                                         r"admissible splits; choose 1 <= k <= 4\.$"):
+        repeated_trial_splits(twice, exp, 0, 0, "one_repetition", 2)
+
+
+# ------------------------------------------------------------ models: classifiers, splits
+def test_unknown_classifier_parameters_name_the_kind() -> None:
+    for kind in ("rf", "mlp", "svm"):
+        with pytest.raises(ValueError, match=rf"^classification\.{kind}: unknown "
+                                             r"parameter\(s\) \['bogus'\]"):
+            make_classifier(kind, {"bogus": 1}, 0)
+    assert list(make_classifier("mlp", None, 0).named_steps) == ["scaler", "mlp"]
+    assert list(make_classifier("svm", None, 0).named_steps) == ["scaler", "svc"]
+
+
+def _trials_df(n_subj: int = 2, trials=("T1", "T2", "T3", "T4")) -> pd.DataFrame:
+    rows = [(f"S{s}", t, i) for s in range(n_subj) for t in trials for i in range(2)]
+    return pd.DataFrame(rows, columns=["subject", "trial", "i"])
+
+
+def test_split_trial_ids_every_second_and_errors() -> None:
+    assert split_trial_ids(["T1", "T2", "T3", "T4"], test_every=2) == (["T1", "T3"],
+                                                                       ["T2", "T4"])
+    train, test = split_trials(_trials_df(), test_every=2)  # test_every reaches the split
+    assert sorted(set(test["trial"])) == ["T2", "T4"] and len(train) == len(test) == 8
+    with pytest.raises(ValueError, match=r"^classification\.test_every=1: must be an integer "
+                                         r">= 2\.$"):
+        split_trial_ids(["T1", "T2"], test_every=1)
+    with pytest.raises(ValueError, match=r"^split_trial_ids: give test_trials or "
+                                         r"test_every\.$"):
+        split_trial_ids(["T1", "T2"])
+    with pytest.raises(ValueError, match=r"^trial split: train=\[\], test=\['T1', 'T2'\]; "
+                                         r"both must be non-empty — check "
+                                         r"classification\.test_trials\.$"):
+        split_trial_ids(["T1", "T2"], ["T1", "T2"])
+
+
+def test_split_and_loso_column_and_subject_errors() -> None:
+    df = _trials_df()
+    with pytest.raises(ValueError, match=r"^split_trials: missing column\(s\) \['trial'\]; "
+                                         r"the dataset needs \['subject', 'trial'\]\.$"):
+        split_trials(df.drop(columns="trial"), ["T1"])
+    with pytest.raises(ValueError, match=r"^loso_split: missing column\(s\) \['subject'\]"):
+        loso_split(df.drop(columns="subject"), "S0")
+    with pytest.raises(ValueError, match=r"^loso_split: the dataset has a single subject; "
+                                         r"L1O needs >= 2\.$"):
+        loso_split(df[df["subject"] == "S0"], "S0")
+
+
+def test_stride_fraction_of_large_and_non_integer_ratios() -> None:
+    # 20 kHz -> 1 Hz: an integer ratio above the 10 000 denominator limit stays exact
+    assert _stride_fraction(20000.0, 1.0) == (1, 20000)
+    assert _stride_fraction(20000.01, 1.0) == (1, 20000)  # within 1e-6 * k of 20000
+    # 1 / 10001.5 is not near an integer ratio: the nearest fraction with q <= 10 000
+    assert _stride_fraction(10001.5, 1.0) == (1, 10000)
+
+
+def test_decimate_rate_checks() -> None:
+    df = _trials_df(1, ("T1",)).assign(i=[0, 1])
+    msg = r"^decimate: rates must be positive \(source=\[  0\. 100\.\] Hz, target=50\.0 Hz\)\.$"
+    with pytest.raises(ValueError, match=msg):
+        decimate(df, [0.0, 100.0], 50.0)
+    # slow rates (below 1 Hz) are fine: 0.5 Hz -> 0.25 Hz keeps every other row
+    four = _trials_df(1, ("T1",))
+    four = pd.concat([four, four], ignore_index=True)
+    assert decimate(four, 0.5, 0.25).index.tolist() == [0, 2]
+    with pytest.raises(ValueError, match=r"^decimate: missing column\(s\) \['subject'\]; the "
+                                         r"dataset needs \['subject', 'trial'\]\.$"):
+        decimate(df.drop(columns="subject"), 100.0, 50.0)
+
+
+def _xy(n_subj: int = 2, with_time: bool = True) -> pd.DataFrame:
+    rows = [(f"S{s}", f"T{t}", 0.01 * i, float(i % 2), "P" if i % 2 else "N")
+            for s in range(n_subj) for t in (1, 2) for i in range(4)]
+    df = pd.DataFrame(rows, columns=["subject", "trial", "time", "a", "y"])
+    return df if with_time else df.drop(columns="time")
+
+
+def test_fit_predict_errors_and_a_single_test_row() -> None:
+    df = _xy()
+    model = make_classifier("rf", {"n_estimators": 3}, 0)
+    with pytest.raises(ValueError, match=r"^test set: missing column\(s\) \['b'\]; the dataset "
+                                         r"needs \['a', 'b'\]\.$"):
+        fit_predict(model, df.assign(b=1.0), df, ["a", "b"], "y")
+    one = fit_predict(model, df, df.iloc[1:2], ["a"], "y")  # one test row is a test set
+    assert one.tolist() == ["P"]
+
+
+def test_loso_predictions_columns_label_and_index() -> None:
+    df = _xy()
+
+    def make():
+        return make_classifier("rf", {"n_estimators": 3}, 0)
+
+    out = loso_predictions(df, ["a"], make, label="y")
+    assert list(out.columns) == ["subject", "trial", "time", "y_true", "y_pred"]
+    assert out.index.tolist() == list(range(16))
+    assert out["trial"].tolist() == ["T1"] * 4 + ["T2"] * 4 + ["T1"] * 4 + ["T2"] * 4
+    assert out["time"].tolist() == [0.0, 0.01, 0.02, 0.03] * 4
+    assert (out["y_pred"] == out["y_true"]).all()  # a = 1 exactly for P
+    no_time = loso_predictions(_xy(with_time=False), ["a"], make, label="y")
+    assert list(no_time.columns) == ["subject", "trial", "y_true", "y_pred"]
+    with pytest.raises(ValueError, match=r"^loso_predictions: missing column\(s\) \['label'\]; "
+                                         r"the dataset needs \['subject', 'trial', "
+                                         r"'label'\]\.$"):
+        loso_predictions(df, ["a"], make)
+
+
+# ------------------------------------------------------------ stage functions
+def test_build_dataset_pools_with_a_fresh_index_and_logs(caplog) -> None:
+    a = pd.DataFrame({"subject": "S1", "trial": ["T1"] * 4, "x": [0, 1, 2, 3]})
+    b = pd.DataFrame({"subject": "S2", "trial": ["T1"] * 2, "x": [4, 5]})
+    with caplog.at_level(logging.INFO, logger="hapsal.classification.stage"):
+        out = build_dataset([(a, {"T1": 100}), (b, {"T1": 50})], 50.0)
+        same = build_dataset([(a, {"T1": 100})], None)
+    assert out["x"].tolist() == [0, 2, 4, 5] and out.index.tolist() == [0, 2, 4, 5]
+    assert same is a or same.equals(a)
+    assert [r.getMessage() for r in caplog.records] == [
+        "dataset: 2 table(s), 6 row(s) pooled, 4 kept at 50 Hz",
+        "dataset: 1 table(s), 4 row(s) pooled, 4 kept at source Hz"]
+
+
+def test_cap_train_rows_logs_the_cap(caplog) -> None:
+    train = pd.DataFrame({"label": ["A"] * 6 + ["B"] * 4, "x": range(10)})
+    with caplog.at_level(logging.INFO, logger="hapsal.classification.stage"):
+        out = cap_train_rows(train, 5, 0)
+    assert out["label"].tolist() == ["A"] * 3 + ["B"] * 2  # half of each label, in order
+    assert out.index.is_monotonic_increasing
+    assert [r.getMessage() for r in caplog.records] == [
+        "train-eval: training rows capped 10 -> 5 (max_train_samples=5)"]
+
+
+def test_train_eval_params_seed_summary_and_log(caplog) -> None:
+    df = _xy().rename(columns={"y": "label"})
+    train, test = df[df["trial"] == "T1"], df[df["trial"] == "T2"]
+    with caplog.at_level(logging.INFO, logger="hapsal.classification.stage"):
+        res = train_eval(train, test, ["a"], ["N", "P"], "rf", {"n_estimators": 3}, 11,
+                         run={"study": "hhi", "excluded_subjects": ["S9"]})
+    assert len(res.model.estimators_) == 3 and res.model.random_state == 11
+    assert "confusion" not in res.summary and res.summary["excluded_subjects"] == ["S9"]
+    assert list(res.summary)[:2] == ["study", "features"]
+    assert list(res.confusion.columns) == ["N", "P"] and list(res.confusion.index) == ["N", "P"]
+    (msg,) = [r.getMessage() for r in caplog.records]
+    m = re.fullmatch(r"train-eval: rf on 1 feature\(s\): 8 train / 8 test row\(s\), "
+                     r"fit (\d+\.\d\d) CPU-s, accuracy 1\.0000", msg)
+    assert m, msg
+    # an elapsed CPU time of the fit: not more than this process has used in all
+    assert 0.0 <= float(m.group(1)) <= time.process_time() + 0.01
+
+
+def test_compare_runs_level_and_columns() -> None:
+    df = _xy().rename(columns={"y": "y_true"}).assign(y_pred=lambda d: d["y_true"])
+    preds = {"L1O_S0": df[df["subject"] == "S0"], "L1O_S1": df[df["subject"] == "S1"],
+             "all": df}
+    ci, mc = compare_runs(preds, [("all", "L1O_S0")], 5, 0, level=0.5)
+    assert ci["run"].tolist() == ["L1O_S0", "L1O_S1", "all", "L1O_pooled"]
+    assert ci["level"].tolist() == [0.5] * 4
+    assert list(mc.columns) == ["a", "b", "n", "b01", "b10", "statistic", "pvalue", "exact"]
+    assert mc.loc[0, "n"] == 8  # the 8 rows of S0 the two runs share
+
+
+def test_model_bundle_uses_pickle_protocol_5(tmp_path) -> None:
+    df = _xy()
+    model = make_classifier("rf", {"n_estimators": 2}, 0).fit(df[["a"]].to_numpy(), df["y"])
+    save_model_bundle(model, ["a"], ["N", "P"], tmp_path / "m.pkl")
+    assert (tmp_path / "m.pkl").read_bytes()[:2] == b"\x80\x05"
