@@ -68,11 +68,12 @@ def _summary_inputs():
                            "min_pct": [47.5], "max_pct": [52.5]})
     nan = float("nan")
     sens = pd.DataFrame({
-        "run": ["FSB", "FSB", "WPB", "WPB", "L1O_WPB"],
-        "parameter": ["k_a", "tau", "k_a", "tau", "k_a"],
-        # FSB: |-0.9| beats 0.5 only by absolute value; WPB: tau has no rho (dropped)
-        "spearman_rho": [0.5, -0.9, 0.5, nan, nan],
-        "sobol_s1": [nan, nan, 0.25, 0.75, nan],
+        "run": ["FSB", "FSB", "L1O_WPB", "WPB", "WPB"],
+        "parameter": ["k_a", "tau", "k_a", "k_a", "tau"],
+        # FSB: |-0.9| beats 0.5 only by absolute value; WPB: tau has no rho (dropped);
+        # L1O_WPB has none and is not the last run
+        "spearman_rho": [0.5, -0.9, nan, 0.5, nan],
+        "sobol_s1": [nan, nan, nan, 0.25, 0.75],
     })
     return claims, spread, sens
 
@@ -110,8 +111,8 @@ def test_summary_markdown_full_text() -> None:
         "few variants is weak evidence). Sobol indices: NOTE.\n"
         "\n"
         "- FSB: `tau` (rho = -0.90)\n"
-        "- WPB: `k_a` (rho = +0.50, S1 = 0.25)\n"
         "- L1O_WPB: no rank correlation (constant accuracy or M < 3)\n"
+        "- WPB: `k_a` (rho = +0.50, S1 = 0.25)\n"
         "\n"
         "Columns and units of the tables: `hapsal.classification.sensitivity` "
         "(module docstring) and the README, *Twin sensitivity analysis*.\n"
@@ -161,6 +162,19 @@ def test_variant_tables_name_the_missing_feature_set() -> None:
         cs.variant_tables("v7", runs, pd.DataFrame(), [0.5], 0.05)
 
 
+def test_variant_tables_name_the_variant_in_both_tables() -> None:
+    runs, pairs = _claim_case()
+    runs, pairs = runs[runs["split"] == "a"], pairs[pairs["split"] == "a"]
+    accuracy, claims = cs.variant_tables("a", runs, pairs, [0.80, 0.90], 0.2)
+    assert list(accuracy.columns) == ["variant", "run", "accuracy_pct"]
+    assert accuracy["variant"].tolist() == ["a"] * 7
+    assert accuracy["accuracy_pct"].tolist() == pytest.approx([60, 70, 50, 40, 80, 85, 85])
+    assert list(claims.columns) == ["variant", "claim", "criterion", "holds"]
+    assert claims["variant"].tolist() == ["a"] * 14
+    # one split: a claim holds when it holds in that split (FPB > FSB yes, TPB > TSB no)
+    assert claims["holds"].tolist()[:2] == [True, False]
+
+
 def test_claim_fractions_counts_are_integers() -> None:
     claims = pd.DataFrame({"claim": ["b", "a", "b", "a"], "criterion": "r",
                            "holds": [True, False, True, True]})
@@ -205,6 +219,7 @@ def test_rank_correlations_need_three_varying_variants() -> None:
     # two variants: a rank correlation of two points is only its sign -> NaN
     two = cs.rank_correlations(design.iloc[:2], acc[acc["variant"] != "3"], ["p"])
     assert two["spearman_rho"].isna().all() and two["m"].tolist() == [2, 2]
+    assert two["spearman_rho"].dtype == float and two["spearman_pvalue"].dtype == float
 
 
 def test_sobol_notes_and_the_base_size_limit() -> None:
@@ -226,6 +241,7 @@ def test_sobol_notes_and_the_base_size_limit() -> None:
     assert note == "computed from a Saltelli design with n = 8"  # n == min_base is enough
     assert list(table.columns) == cols and table["parameter"].tolist() == ["x1", "x2"]
     assert table["run"].tolist() == ["WPB", "WPB"]
+    assert table[["sobol_s1", "sobol_st"]].notna().all().all()
 
 
 def test_sobol_default_resamples_are_999() -> None:
@@ -238,6 +254,39 @@ def test_sobol_default_resamples_are_999() -> None:
     other, _ = cs.sobol_first_order(design, acc, list(ranges), 4, 5, n_resamples=1000)
     pd.testing.assert_frame_equal(default, explicit)
     assert not default.equals(other)
+
+
+def test_sobol_interval_is_the_2_5_and_97_5_percentile_of_s1() -> None:
+    """Two replicates a, b: the interval is a + 0.025 (b - a) .. a + 0.975 (b - a); one
+    replicate gives the first of them (the same seeded draws)."""
+    ranges = {"x1": [0.0, 1.0], "x2": [0.0, 1.0]}
+    design = ts.draw_variants(ranges, 8 * 4, 3, "sobol")
+    acc = pd.DataFrame({"variant": design["variant"], "run": "WPB",
+                        "accuracy_pct": 4.0 * design["x1"] + design["x2"] ** 2})
+    one, _ = cs.sobol_first_order(design, acc, list(ranges), 4, 2, n_resamples=1)
+    two, _ = cs.sobol_first_order(design, acc, list(ranges), 4, 2, n_resamples=2)
+    first = one["sobol_s1_low"].to_numpy()
+    assert (one["sobol_s1_high"].to_numpy() == first).all()
+    lo, hi = two["sobol_s1_low"].to_numpy(), two["sobol_s1_high"].to_numpy()
+    assert (hi > lo).all()
+    frac = 0.025 / 0.95  # (lo - min) / (hi - lo)
+    ok_min = np.isclose((lo - first) / (hi - lo), frac)
+    ok_max = np.isclose((first - hi) / (hi - lo), frac)
+    assert (ok_min | ok_max).all()
+
+
+def test_sobol_interval_brackets_s1_not_st_with_an_interaction() -> None:
+    """y = x1 x2 on [0, 1]^2: V = 1/9 - 1/16 = 7/144, V1 = V2 = 1/48: S1 = 3/7, ST = 4/7."""
+    ranges = {"x1": [0.0, 1.0], "x2": [0.0, 1.0]}
+    design = ts.draw_variants(ranges, 256 * 4, 3, "sobol")
+    acc = pd.DataFrame({"variant": design["variant"], "run": "WPB",
+                        "accuracy_pct": design["x1"] * design["x2"]})
+    table, _ = cs.sobol_first_order(design, acc, list(ranges), 4, 1, n_resamples=99)
+    assert table["sobol_s1"].to_numpy() == pytest.approx([3 / 7, 3 / 7], abs=0.05)
+    assert table["sobol_st"].to_numpy() == pytest.approx([4 / 7, 4 / 7], abs=0.05)
+    assert (table["sobol_s1_low"] <= table["sobol_s1"]).all()
+    assert (table["sobol_s1"] <= table["sobol_s1_high"]).all()
+    assert (table["sobol_s1_high"] < 4 / 7).all()
 
 
 def test_parameter_sensitivity_keeps_every_rank_row() -> None:
@@ -403,7 +452,9 @@ def test_labels_as_a_column_vector() -> None:
 
 def test_evaluate_a_class_with_one_true_sample() -> None:
     # A: 1 true sample, predicted right; B: 2, one right; C: none (NaN row, recall None)
-    res = evaluate(["A", "B", "B"], ["A", "B", "A"], ["A", "B", "C"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the 0/0 row of C is NaN without a warning
+        res = evaluate(["A", "B", "B"], ["A", "B", "A"], ["A", "B", "C"])
     assert res["recall"] == {"A": 1.0, "B": 0.5, "C": None}
     assert res["confusion"][0].tolist() == [1.0, 0.0, 0.0]
     assert np.isnan(res["confusion"][2]).all()
@@ -724,11 +775,13 @@ def test_train_eval_params_seed_summary_and_log(caplog) -> None:
     assert 0.0 <= float(m.group(1)) <= time.process_time() + 0.01
 
 
-def test_compare_runs_level_and_columns() -> None:
+def test_compare_runs_level_columns_and_log(caplog) -> None:
     df = _xy().rename(columns={"y": "y_true"}).assign(y_pred=lambda d: d["y_true"])
     preds = {"L1O_S0": df[df["subject"] == "S0"], "L1O_S1": df[df["subject"] == "S1"],
              "all": df}
-    ci, mc = compare_runs(preds, [("all", "L1O_S0")], 5, 0, level=0.5)
+    with caplog.at_level(logging.INFO, logger="hapsal.classification.stage"):
+        ci, mc = compare_runs(preds, [("all", "L1O_S0")], 5, 0, level=0.5)
+    assert [r.getMessage() for r in caplog.records] == ["compare: 3 run(s), 1 pair(s) tested"]
     assert ci["run"].tolist() == ["L1O_S0", "L1O_S1", "all", "L1O_pooled"]
     assert ci["level"].tolist() == [0.5] * 4
     assert list(mc.columns) == ["a", "b", "n", "b01", "b10", "statistic", "pvalue", "exact"]
