@@ -23,7 +23,7 @@ def _codes(name: str, y: Sequence, classes: Sequence[str]) -> np.ndarray:
     """Integer codes of labels ``y`` in ``classes`` order; unknown labels raise."""
     lookup = {str(c): i for i, c in enumerate(classes)}
     uniq, inv = np.unique(np.asarray(y).astype(str), return_inverse=True)
-    bad = [u for u in uniq if u not in lookup]
+    bad = [str(u) for u in uniq if u not in lookup]  # plain str: numpy 2 reprs np.str_
     if bad:
         raise ValueError(
             f"{name}: label(s) {bad} are not among classes {list(lookup)}; fix "
