@@ -91,13 +91,14 @@ MODULES: dict[str, list[str]] = {
 # Slow end-to-end tests left out of a module's mutation run (each would run for every
 # mutant it covers): the figure test draws and hashes two figures (~11 s) and checks the
 # figures module; the two segmentation tests run the CLI in a subprocess / simulate a dyad
-# with the twin (~24 s each). The functions they reach have unit tests in the same files.
+# with the twin (~24 s each); the decimate test runs the CLI in a subprocess (~6 s). The
+# functions they reach have unit tests in the same files.
 DESELECT: dict[str, list[str]] = {
     "classification": [
         "tests/test_repeated_splits.py::test_robustness_figures_are_written_and_reproducible",
         "tests/test_decimate.py::test_dataset_reads_each_trials_rate_from_its_feature_table",
-        # these recompile the library function from inspect.getsource (a planted leak),
-        # which under mutmut is the trampoline and fails to compile
+        # these recompile the library function from inspect.getsource (a planted leak); under
+        # mutmut that source is the trampoline, which does not compile on its own
         "tests/test_splits_guard.py::test_trial_split_is_disjoint_by_trial_and_complete",
         "tests/test_splits_guard.py::test_trial_ids_split_guard",
         "tests/test_splits_guard.py::test_loso_split_guard",
