@@ -453,3 +453,20 @@ def test_feature_set_errors():
         feature_set("WPB", partners=("E", "E"))
     with pytest.raises(ValueError, match="partner"):
         feature_set("WPB", partners="ES")
+
+
+def test_online_plane_features_finiteness_is_per_value():
+    """Huge but finite samples (their sum overflows to inf) are finite input; NaN is not."""
+    big = [1e308, 1e308, 0.0]
+    got = online_plane_features(big, Z, big, Z)  # sum of the values is inf: must not raise
+    assert got.shape == (30,)
+    with np.errstate(all="ignore"):  # the squares overflow; the vectorised path accepts it too
+        ref = plane_based_metrics(big, Z, big, Z)
+    ref_mat = np.array([ref[k][0] for k in plane_based_names()])
+    torque = slice(15, 30)  # zero torques: the zero rule gives 0 in both paths
+    np.testing.assert_array_equal(got[torque], np.zeros(15))
+    np.testing.assert_array_equal(got[torque], ref_mat[torque])
+    with pytest.raises(ValueError, match="non-finite"):
+        online_plane_features([1e308, 1e308, np.nan], Z, Z, Z)
+    with pytest.raises(ValueError, match="non-finite"):
+        online_plane_features(Z, Z, Z, [0.0, -np.inf, 0.0])

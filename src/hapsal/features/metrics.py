@@ -475,7 +475,8 @@ def online_plane_features(
     tb = tau_b.tolist() if hasattr(tau_b, "tolist") else list(tau_b)
     if len(fa) != 3 or len(fb) != 3 or len(ta) != 3 or len(tb) != 3:
         raise ValueError("online_plane_features: F_a, tau_a, F_b, tau_b must have 3 values.")
-    if not math.isfinite(sum(fa) + sum(fb) + sum(ta) + sum(tb)):
+    # per value: a sum of huge finite values (1e308 + 1e308) overflows to inf
+    if not all(map(math.isfinite, fa + fb + ta + tb)):
         raise ValueError(
             "online_plane_features: non-finite wrench sample; skip or hold the last sample."
         )
