@@ -231,3 +231,18 @@ def test_robustness_figures_are_written_and_reproducible(tmp_path):
                         ("png", "pdf")])
     assert all(len(b) > 1000 for b in digests[0])
     assert digests[0] == digests[1]
+
+
+def test_claim_table_names_a_pair_missing_or_repeated_for_a_split():
+    """A pair absent for a split is a one-line ValueError naming pair, split and fix (not a
+    bare KeyError from .loc); a repeated row is named the same way."""
+    runs, pairs = _claim_inputs()
+    gone = pairs[~((pairs["split"] == "002") & (pairs["a"] == "TPB") & (pairs["b"] == "TSB"))]
+    with pytest.raises(ValueError, match=r"pair TPB > TSB missing for split\(s\) 002; give "
+                                         r"exactly one row") as err:
+        claim_table(runs, gone, 86.5, 0.05)
+    assert "\n" not in str(err.value)
+    twice = pd.concat([pairs, pairs[(pairs["split"] == "003") & (pairs["a"] == "WPB")
+                                    & (pairs["b"] == "WSB")]])
+    with pytest.raises(ValueError, match=r"pair WPB > WSB repeated for split\(s\) 003"):
+        claim_table(runs, twice, 86.5, 0.05)

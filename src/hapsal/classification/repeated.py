@@ -197,6 +197,21 @@ def _test_row(claim: str, criterion: str, holds: np.ndarray, diff: np.ndarray | 
     return row
 
 
+def _pair_rows(pairs: pd.DataFrame, a: str, b: str, splits: list) -> pd.DataFrame:
+    """The rows of pair ``a > b``, one per split in ``splits`` order; a one-line error
+    naming the pair and the split(s) when one is missing or repeated."""
+    d = pairs[(pairs["a"] == a) & (pairs["b"] == b)].set_index("split")
+    missing = [str(k) for k in splits if k not in d.index]
+    repeated = sorted(str(k) for k in d.index[d.index.duplicated()].unique())
+    if missing or repeated:
+        what = (f"missing for split(s) {', '.join(missing)}" if missing
+                else f"repeated for split(s) {', '.join(repeated)}")
+        raise ValueError(f"claim_table: pairs table: pair {a} > {b} {what}; give exactly one "
+                         "row (split, a, b, accuracy_a, accuracy_b, pvalue) per split and "
+                         "pair (re-run the classification of those splits).")
+    return d.loc[splits]
+
+
 def claim_table(runs: pd.DataFrame, pairs: pd.DataFrame, loso_pct: float | None,
                 alpha: float) -> pd.DataFrame:
     """Each Chapter 2 claim: in how many of the K splits it holds, by the rule of
@@ -222,9 +237,7 @@ def claim_table(runs: pd.DataFrame, pairs: pd.DataFrame, loso_pct: float | None,
     for claim, members in claims.PAIRS.items():
         every = np.ones(len(splits), bool)
         for a, b in members:
-            d = pairs[(pairs["a"] == a) & (pairs["b"] == b)].set_index("split").loc[splits]
-            if len(d) != len(splits):
-                raise ValueError(f"claim_table: pair {a} > {b} missing for some splits.")
+            d = _pair_rows(pairs, a, b, splits)
             holds = np.array([claims.beats(r.accuracy_a, r.accuracy_b, r.pvalue, alpha)
                               for r in d.itertuples()])
             every &= holds
