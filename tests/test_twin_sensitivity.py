@@ -237,3 +237,38 @@ def test_shipped_section_matches_its_schema() -> None:
                 {"unexpected_key": 1}):
         with pytest.raises(jsonschema.ValidationError):
             jsonschema.validate({"twin_sensitivity": {**cfg["twin_sensitivity"], **bad}}, schema)
+
+
+@pytest.mark.parametrize(("rng", "end"), [([0.15, 1.5], "high end 1.5"),
+                                           ([-0.2, 0.6], "low end -0.2")])
+def test_design_rejects_a_range_outside_the_twin_schema(rng, end) -> None:
+    """follow_stiffness_factor must lie in [0, 1] (twin_hhi schema): a range reaching past
+    either bound fails when the design is made, naming the key, the range and the end."""
+    twin = load_workflow_config()["twin_hhi"]
+    key = "agents.subject.follow_stiffness_factor"
+    with pytest.raises(ValueError) as err:
+        ts.check_parameters(twin, {**RANGES, key: rng})
+    msg = str(err.value)
+    assert msg.startswith(f"config/sections/twin_sensitivity.yaml: twin_sensitivity."
+                          f"parameters.{key}: range [{rng[0]:g}, {rng[1]:g}] at its {end} ")
+    assert "twin_hhi.agents.subject.follow_stiffness_factor" in msg and "Fix:" in msg
+    assert "\n" not in msg
+    ts.check_parameters(twin, RANGES)  # in-bounds ranges pass
+
+
+def test_design_cli_fails_on_a_bad_range_and_writes_nothing(tmp_path, capsys) -> None:
+    import json
+
+    from hapsal.cli import main
+
+    twin = load_workflow_config()["twin_hhi"]
+    sens = {"parameters": {"agents.subject.follow_stiffness_factor": [0.2, 1.5]}, "m": 4,
+            "seed": 1, "method": "lhs"}
+    out = tmp_path / "design.csv"
+    with pytest.raises(SystemExit) as ex:
+        main(["twin-sensitivity-design", "--params-json", json.dumps(sens), "--twin-json",
+              json.dumps(twin), "--out", str(out)])
+    assert ex.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert "range [0.2, 1.5] at its high end 1.5" in err and "\n" not in err
+    assert not out.exists()

@@ -226,8 +226,25 @@ def variant_config(twin_cfg: Mapping, values: Mapping[str, float]) -> dict:
 
 
 def check_parameters(twin_cfg: Mapping, parameters: Mapping[str, Sequence[float]]) -> None:
-    """Every parameter names a settable twin key (raises the one-line error otherwise)."""
-    variant_config(twin_cfg, {k: lo for k, lo, _ in parameter_ranges(parameters)})
+    """Every parameter names a settable twin key and each end of its range gives a valid
+    ``twin_hhi`` section (that key at lo, then at hi, the others as configured, checked by
+    :func:`hapsal.config.validate_section`), so a bad range fails when the design is made,
+    not in a variant job; raises the one-line error naming the key and the range."""
+    from hapsal.config import ConfigError, validate_section
+
+    ranges = parameter_ranges(parameters)
+    variant_config(twin_cfg, {k: lo for k, lo, _ in ranges})
+    for key, lo, hi in ranges:
+        for end, v in (("low", lo), ("high", hi)):
+            try:
+                validate_section("twin_hhi", variant_config(twin_cfg, {key: v}), "variant")
+            except ConfigError as err:
+                detail = str(err).removeprefix("variant: ").split(". Fix:")[0]
+                raise ValueError(
+                    f"{_where()}: twin_sensitivity.parameters.{key}: range [{lo:g}, {hi:g}] "
+                    f"at its {end} end {v:g} gives an invalid twin_hhi ({detail}). Fix: keep "
+                    "the range inside what workflow/schemas/sections/twin_hhi.schema.yaml "
+                    "allows.") from None
 
 
 def variant_values(design: pd.DataFrame, variant: str,
