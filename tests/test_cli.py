@@ -126,3 +126,40 @@ def test_segment_provenance_records_the_diagnostics(tmp_path):
     assert prov["segmentation"] == {"method": "annotation", "segments_found": 1}
     assert ("hapsal: info: segment: trial T01 (Sc1, annotation): 1 segment(s) found for"
             in proc.stderr)
+
+
+def test_segment_reads_the_annotations_on_its_command_line(tmp_path, capsys):
+    """``--annotations`` (what the workflow passes: the declared inputs) names each trial's
+    file; it wins over a folder's file, is recorded as an input, and a misnamed or unmatched
+    file is a one-line error with nothing written."""
+    import json
+
+    from hapsal.cli import main
+
+    torque, _ = _features_inputs(tmp_path)
+    given = tmp_path / "given" / "T01.annotation.csv"
+    given.parent.mkdir()
+    given.write_text("t_start,t_end,behaviour\n0.0,0.03,HT\n0.03,0.09,CP\n")
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    (folder / "T01.annotation.csv").write_text("t_start,t_end,behaviour\n0.0,0.05,HT\n")
+    out = tmp_path / "seg" / "T01.csv"
+    main(["segment", "--params-json", "{}", "--inputs", str(torque), "--outputs", str(out),
+          "--annotations", str(given), "--annotation-dir", str(folder)])
+    seg = pd.read_csv(out)
+    assert list(seg["behaviour"]) == ["HT", "CP"] and set(seg["method"]) == {"annotation"}
+    prov = json.loads(Path(str(out) + ".prov.json").read_text())
+    assert prov["segmentation"] == {"method": "annotation", "segments_found": 2}
+    assert any(str(given) in json.dumps(v) for v in prov.values())
+    capsys.readouterr()
+    for bad, phrase in ((tmp_path / "given" / "T01.csv", "not named <trial>.annotation.csv"),
+                        (tmp_path / "given" / "T09.annotation.csv", "no input trial T09")):
+        bad.write_text("t_start,t_end,behaviour\n0.0,0.05,HT\n")
+        out2 = tmp_path / "seg2" / "T01.csv"
+        with pytest.raises(SystemExit) as ex:
+            main(["segment", "--params-json", "{}", "--inputs", str(torque), "--outputs",
+                  str(out2), "--annotations", str(bad)])
+        assert ex.value.code == 2
+        err = capsys.readouterr().err.strip()
+        assert phrase in err and "Fix:" in err and "\n" not in err
+        assert not out2.parent.exists() or not any(out2.parent.iterdir())

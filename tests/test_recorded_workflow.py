@@ -216,3 +216,40 @@ def test_foreign_and_feature_level_subjects_run_next_to_simulated_ones(work):
         jobs = _planned(work)
         assert jobs == {"torque_hhi": 1, "segment_hhi": 1, "features": 1, **AGGREGATES,
                         "loso_fold_hhi": 4}
+
+
+def _planned_for(cwd: Path, *targets: str) -> dict[str, int]:
+    """Rule -> job count of `snakemake -n` for ``targets`` only."""
+    jobs = {}
+    for line in _snakemake(cwd, "-n", *targets, "--quiet", "rules").stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit() and parts[0] != "total":
+            jobs[parts[0]] = int(parts[1])
+    return jobs
+
+
+def test_adding_or_editing_an_annotation_reruns_the_subjects_segmentation(tmp_path):
+    """A recorded trial's <trial>.annotation.csv is a declared input of the subject's
+    segment job: adding one, or editing it, plans that job again (and nothing upstream)."""
+    import os
+
+    work = copy_repo(tmp_path / "annotated")
+    (work / ONLY_CH2).write_text("stages: {chapter3: false, report: false}\n")
+    config = load_workflow_config(work / "config/config.yaml", (work / TEST_CONFIG,))
+    make_foreign_subject(work / "recorded/R01", config)
+    target = "results/hhi/segments/R01/T02.csv"
+    ann = work / "recorded/R01/T02.annotation.csv"
+    with _with_rows(work, R01_ROW):
+        _snakemake(work, "--cores", "1", target)
+        assert pd.read_csv(work / target)["method"].eq("auto").all()
+        assert _planned_for(work, target) == {}
+        ann.write_text("t_start,t_end,behaviour\n0.5,2.0,HT\n2.5,4.0,CT\n")  # added
+        assert _planned_for(work, target) == {"segment_hhi": 1}
+        _snakemake(work, "--cores", "1", target)
+        seg = pd.read_csv(work / target)
+        assert list(seg["behaviour"]) == ["HT", "CT"] and seg["method"].eq("annotation").all()
+        assert _planned_for(work, target) == {}
+        ann.write_text("t_start,t_end,behaviour\n0.5,2.0,HT\n")  # edited
+        later = (work / target).stat().st_mtime + 10
+        os.utime(ann, (later, later))
+        assert _planned_for(work, target) == {"segment_hhi": 1}

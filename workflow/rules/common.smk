@@ -243,6 +243,17 @@ def annotation_dir(subject, study):
     return row["path"] if row["source"] == "recorded" else ""
 
 
+def annotation_files(subject, study):
+    """The existing ``<path>/<trial>.annotation.csv`` of a recorded subject's trials: the
+    segment job's inputs, so adding or editing one re-runs that subject's segmentation.
+    """
+    folder = annotation_dir(subject, study)
+    if not folder:
+        return []
+    files = (Path(folder) / f"{t}.annotation.csv" for t in STUDY_TRIALS[study])
+    return [str(p) for p in files if p.is_file()]
+
+
 # ---------------------------------------------------------------- targets
 STAGES = config.get("stages", {})
 

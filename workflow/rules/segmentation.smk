@@ -27,6 +27,8 @@ for _study in STUDIES:
                 if st == "hri"
                 else []
             ),
+            # a recorded trial's manual annotation replaces its automatic segmentation
+            annotation=lambda w, st=_study: annotation_files(w.subject, st),
         output:
             segments=expand(
                 f"results/{_study}/segments/{{{{subject}}}}/{{trial}}.csv",
@@ -51,10 +53,8 @@ for _study in STUDIES:
         params:
             cfg=segmentation_params(_study),
             study=_study,
-            annotations=lambda w, st=_study: (
-                f"--annotation-dir {annotation_dir(w.subject, st)}"
-                if annotation_dir(w.subject, st)
-                else ""
+            annotations=lambda w, input: (
+                f"--annotations {input.annotation}" if input.annotation else ""
             ),
             raw=lambda w, input: f"--raw {input.raw}" if input.raw else "",
         shell:

@@ -25,11 +25,18 @@ def cmd_segment(args: argparse.Namespace) -> None:
                 "segmentation.hri.method: forces)."
             )
         raws = dict(zip(args.inputs, args.raw, strict=True))
+    pairs = _pairs(args.inputs, args.outputs)
+    metas = [_read_json(Path(t).with_suffix(".json")) for t, _ in pairs]
+    given = _annotations_by_trial(args.annotations or [])
+    unmatched = sorted(set(given) - {str(m["trial"]) for m in metas})
+    if unmatched:
+        raise CliError(f"--annotations: {', '.join(str(given[t]) for t in unmatched)}: no "
+                       f"input trial {', '.join(unmatched)}. Fix: pass each annotation with "
+                       "its trial's torque table in --inputs (or drop it).")
     done = []
-    for torque_path, out_path in _pairs(args.inputs, args.outputs):
-        meta = _read_json(Path(torque_path).with_suffix(".json"))
-        annotation = None
-        if args.annotation_dir:
+    for (torque_path, out_path), meta in zip(pairs, metas, strict=True):
+        annotation = given.get(str(meta["trial"]))
+        if annotation is None and args.annotation_dir:
             cand = Path(args.annotation_dir) / f"{meta['trial']}.annotation.csv"
             annotation = cand if cand.exists() else None
         seg, inputs = segment_trial_files(args.study, cfg, torque_path, meta, annotation,
@@ -39,6 +46,21 @@ def cmd_segment(args: argparse.Namespace) -> None:
         write_csv(seg, out_path)
         write_provenance(out_path, inputs, cfg, "segment",
                          extra={"segmentation": segment_diagnostics(seg)})
+
+
+def _annotations_by_trial(paths: list[str]) -> dict[str, Path]:
+    """``--annotations`` files by trial: ``<trial>.annotation.csv`` names its trial."""
+    out: dict[str, Path] = {}
+    for p in map(Path, paths):
+        trial = p.name.removesuffix(".annotation.csv")
+        if trial == p.name or not trial:
+            raise CliError(f"--annotations: {p}: not named <trial>.annotation.csv. Fix: name "
+                           "the file after its trial, e.g. T01.annotation.csv.")
+        if trial in out:
+            raise CliError(f"--annotations: {out[trial]} and {p}: two annotations of trial "
+                           f"{trial}. Fix: pass one file per trial.")
+        out[trial] = p
+    return out
 
 
 def cmd_agreement(args: argparse.Namespace) -> None:
@@ -69,7 +91,12 @@ def add_commands(sub) -> None:
     p.add_argument("--study", choices=["hhi", "hri"], default="hhi")
     p.add_argument("--inputs", nargs="+", required=True, help="torque tables")
     p.add_argument("--outputs", nargs="+", required=True)
-    p.add_argument("--annotation-dir", default=None)
+    p.add_argument("--annotations", nargs="+", default=None,
+                   help="manual annotations <trial>.annotation.csv; each replaces the "
+                   "automatic segmentation of its trial (the workflow passes these)")
+    p.add_argument("--annotation-dir", default=None,
+                   help="folder searched for <trial>.annotation.csv of trials that "
+                   "--annotations does not cover (by-hand use)")
     p.add_argument("--raw", nargs="+", default=None,
                    help="pHRI: raw trials (with .json sidecars), one per input, for the events")
     p.set_defaults(func=cmd_segment)
