@@ -49,3 +49,14 @@ rule all:
     default_target: True
     input:
         all_targets(),
+
+
+# Snakemake re-checks its job queue with threading.Timer threads (one per pending
+# `max-jobs-per-timespan` window, profiles/default/config.yaml); once the run is over they
+# have nothing left to schedule, so cancel them and let the process exit at once.
+onsuccess:
+    cancel_scheduler_timers()
+
+
+onerror:
+    cancel_scheduler_timers()

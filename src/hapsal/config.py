@@ -60,9 +60,19 @@ def merge_config(base: Any, new: dict) -> dict:
     return base
 
 
+# libyaml's safe loader where PyYAML was built with it: the same documents as the
+# pure-Python SafeLoader, about 8x faster (every job reads its schemas).
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def safe_load_yaml(stream: Any) -> Any:
+    """``yaml.safe_load`` with the C loader when available (same result, faster)."""
+    return yaml.load(stream, Loader=_YAML_LOADER)
+
+
 def _read_yaml(path: str | Path) -> dict:
     with open(path) as fh:
-        return yaml.safe_load(fh) or {}
+        return safe_load_yaml(fh) or {}
 
 
 def load_workflow_config(path: str | Path = "config/config.yaml",

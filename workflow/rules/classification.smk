@@ -154,6 +154,7 @@ for _ns in FORWARD_CHUNKS:
             f"results/logs/forward_hhi/{_ns[0]:02d}_{_ns[-1]:02d}.log",
         benchmark:
             f"results/benchmarks/forward_hhi/{_ns[0]:02d}_{_ns[-1]:02d}.tsv"
+        priority: 1
         conda:
             "../envs/hapsal.yaml"
         threads: 1
@@ -354,6 +355,8 @@ rule train_rate_hhi:
         "results/benchmarks/train_rate_hhi/{rate}.tsv"
     wildcard_constraints:
         rate=r"[0-9.]+",
+    # the longest pHHI jobs (the 250 Hz forest): start first among the ready ones
+    priority: 2
     conda:
         "../envs/hapsal.yaml"
     threads: 1

@@ -49,6 +49,15 @@ from hapsal.config import validate_config
 validate_config(config)
 
 
+def cancel_scheduler_timers():
+    """Cancel the scheduler's pending re-check timers (run by onsuccess/onerror)."""
+    import threading
+
+    for thread in threading.enumerate():
+        if isinstance(thread, threading.Timer):
+            thread.cancel()
+
+
 def _fail(message):
     raise ValueError(message)
 

@@ -19,6 +19,7 @@ from typing import Any
 
 import yaml
 
+from hapsal.config import safe_load_yaml
 from hapsal.io.schema import CTRL_PREFIX, KNOWN_SCENARIOS, PARTNERS, input_error, required_columns
 
 __all__ = [
@@ -54,9 +55,9 @@ def _validator():
                           "run hapsal from a checkout of the repository (pip install -e .)")
 
     def retrieve(uri: str) -> Resource:
-        return Resource.from_contents(yaml.safe_load((base / uri).read_text()))
+        return Resource.from_contents(safe_load_yaml((base / uri).read_text()))
 
-    schema = yaml.safe_load(schema_path().read_text())
+    schema = safe_load_yaml(schema_path().read_text())
     return jsonschema.Draft202012Validator(schema, registry=Registry(retrieve=retrieve))
 
 
@@ -95,7 +96,7 @@ def load_import_spec(path: str | Path, study: str | None = None) -> dict:
     """
     path = Path(path)
     try:
-        spec = yaml.safe_load(path.read_text(encoding="utf-8"))
+        spec = safe_load_yaml(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         raise input_error(path, "file", f"cannot read YAML ({' '.join(str(exc).split())})",
                           "fix the syntax (docs/data_formats.md, import spec)") from exc

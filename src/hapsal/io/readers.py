@@ -426,7 +426,7 @@ def convert_units(df: pd.DataFrame, units: Mapping[str, str], path: Path | None)
         if col not in CANONICAL_UNITS or col not in out.columns:
             continue
         factor = _unit_factor(col, unit, path)
-        values = _validate.coerce_float64(out[[col]], path)[col].to_numpy()
+        values = _validate.column_float64(out[col], col, path)
         out[col] = values * factor if factor != 1.0 else values
     return out
 

@@ -32,6 +32,7 @@ __all__ = [
     "check_time",
     "check_units",
     "coerce_float64",
+    "column_float64",
     "nonfinite_runs",
     "validate_trial",
 ]
@@ -64,25 +65,26 @@ def check_required_columns(df: pd.DataFrame, study: str, path: PathLike) -> None
         )
 
 
+def column_float64(s: pd.Series, col: str, path: PathLike) -> np.ndarray:
+    """One column as a float64 array; a non-numeric entry is an error naming the row."""
+    if pd.api.types.is_bool_dtype(s) or pd.api.types.is_numeric_dtype(s):
+        return s.to_numpy(dtype=np.float64, na_value=np.nan)
+    num = pd.to_numeric(s, errors="coerce")
+    bad = num.isna().to_numpy() & s.notna().to_numpy()
+    if bad.any():
+        row = int(np.argmax(bad))
+        raise input_error(
+            path,
+            f"column {col}: row {row}",
+            f"non-numeric value {s.iloc[row]!r}",
+            "re-export the file with numeric values (ctrl_* modes encoded as numbers)",
+        )
+    return num.to_numpy(dtype=np.float64, na_value=np.nan)
+
+
 def coerce_float64(df: pd.DataFrame, path: PathLike) -> pd.DataFrame:
     """Return ``df`` with every column as float64; a non-numeric entry is an error."""
-    out = {}
-    for col in df.columns:
-        s = df[col]
-        if pd.api.types.is_bool_dtype(s) or pd.api.types.is_numeric_dtype(s):
-            out[col] = s.to_numpy(dtype=np.float64, na_value=np.nan)
-            continue
-        num = pd.to_numeric(s, errors="coerce")
-        bad = num.isna().to_numpy() & s.notna().to_numpy()
-        if bad.any():
-            row = int(np.argmax(bad))
-            raise input_error(
-                path,
-                f"column {col}: row {row}",
-                f"non-numeric value {s.iloc[row]!r}",
-                "re-export the file with numeric values (ctrl_* modes encoded as numbers)",
-            )
-        out[col] = num.to_numpy(dtype=np.float64, na_value=np.nan)
+    out = {col: column_float64(df[col], col, path) for col in df.columns}
     return pd.DataFrame(out, index=pd.RangeIndex(len(df)), columns=list(df.columns))
 
 

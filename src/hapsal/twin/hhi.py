@@ -50,10 +50,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 from scipy.signal import lfilter
 
-from hapsal.config import validate_section
+from hapsal.config import safe_load_yaml, validate_section
 from hapsal.io.schema import CANONICAL_UNITS, FT_AXES, required_columns
 from hapsal.protocol import EXPECTED_HHI, HHI_BEHAVIOURS, expected_sequence
 from hapsal.twin.minjerk import mj_scalar
@@ -96,7 +95,7 @@ def load_default_config(path: str | Path | None = None) -> dict:
         raise ValueError(f"{path}: twin_hhi config file not found; pass cfg explicitly or "
                          "restore config/sections/twin_hhi.yaml")
     with open(path, encoding="utf-8") as fh:
-        doc = yaml.safe_load(fh)
+        doc = safe_load_yaml(fh)
     if not isinstance(doc, dict) or "twin_hhi" not in doc:
         raise ValueError(f"{path}: missing top-level key 'twin_hhi'")
     return validate_section("twin_hhi", doc["twin_hhi"], what=str(path))

@@ -1,0 +1,18 @@
+# Workflow profile: Snakemake reads it for every run of this workflow (`snakemake --cores 2`,
+# and beside any `--profile`). It holds scheduling settings only: none of them changes a
+# result, only the order in which jobs run (benchmarks/README.md, "Default run").
+#
+# Job selection by the greedy scheduler. The default ILP scheduler starts a CBC solver
+# process for each selection; with one resource (cores) and no temp files it has nothing
+# to optimise here.
+scheduler: greedy
+# Snakemake re-runs its scheduling loop (a stat of every input of every waiting job) once
+# per rate-limit window for each job that finished while others were waiting, so with the
+# default "100/1s" the loop runs hundreds of times a second late in a run and takes a
+# large share of a core. The same average rate over 10 s windows lets the loop run when
+# jobs finish. The Snakefile's onsuccess/onerror cancel the last pending re-checks.
+max-jobs-per-timespan: "1000/10s"
+# The pHRI forest (the longest single job, ~1 min) gates the whole Chapter 3 closed-loop
+# chain: build its inputs first, so it runs beside the pHHI twin instead of at the end.
+prioritize:
+  - train_rf_hri
