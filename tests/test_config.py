@@ -197,3 +197,16 @@ def test_non_finite_numbers_are_rejected(value):
     assert str(exc.value) == (f"config: twin_hri.geometry.targets.B.1: {value!r} is not a "
                               "finite number. Fix: give a finite value for "
                               "`twin_hri.geometry.targets.B.1`.")
+
+
+def test_libyaml_loader_reads_every_shipped_yaml_as_the_python_loader_does():
+    from hapsal.config import safe_load_yaml
+
+    files = sorted([*ROOT.glob("config/**/*.yaml"), *ROOT.glob("workflow/schemas/**/*.yaml"),
+                    *ROOT.glob("profiles/**/*.yaml")])
+    assert len(files) > 15
+    for f in files:
+        assert safe_load_yaml(f.read_text()) == yaml.safe_load(f.read_text()), f
+    # YAML 1.1 scalars as the pure-Python SafeLoader reads them
+    assert safe_load_yaml("a: [yes, 1e-3, 0x10, ~, 2026-12-15]") == yaml.safe_load(
+        "a: [yes, 1e-3, 0x10, ~, 2026-12-15]")

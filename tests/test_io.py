@@ -483,3 +483,25 @@ def test_unknown_scenario_in_sidecar(tmp_path, io_cfg):
     with pytest.raises(HapsalInputError, match=r"trial.json: scenario: unknown hhi scenario "
                        r"'Sc9'. Fix: use one of Sc1, Sc2"):
         readers.load_trial(path, "hhi", io_cfg)
+
+
+def test_column_float64_hand_worked():
+    from hapsal.io.validate import column_float64
+
+    # numbers written as text, a missing entry and booleans all become float64
+    got = column_float64(pd.Series(["1", "2.5", None, "-4e-3"], dtype=object), "E_Fx", "f.csv")
+    assert got.dtype == np.float64
+    np.testing.assert_array_equal(got, [1.0, 2.5, np.nan, -0.004])
+    np.testing.assert_array_equal(column_float64(pd.Series([True, False]), "b", "f"), [1.0, 0.0])
+    with pytest.raises(HapsalInputError, match="column E_Fy: row 2: non-numeric value 'x'"):
+        column_float64(pd.Series(["0", "1", "x", "y"], dtype=object), "E_Fy", "f.csv")
+
+
+def test_convert_units_scales_only_declared_canonical_columns():
+    df = pd.DataFrame({"E_Fx": ["1500", "-250"], "time": [0, 1], "ctrl_mode": [3, 4]})
+    out = readers.convert_units(df, {"E_Fx": "mN", "time": "s", "ctrl_mode": "N"}, None)
+    np.testing.assert_array_equal(out["E_Fx"].to_numpy(), [1.5, -0.25])
+    assert out["time"].dtype == np.float64 and out["time"].tolist() == [0.0, 1.0]
+    # ctrl_* columns are unit-free controller outputs: left as they are
+    assert out["ctrl_mode"].dtype == df["ctrl_mode"].dtype
+    assert df["E_Fx"].tolist() == ["1500", "-250"]  # the input frame is not modified

@@ -1,0 +1,42 @@
+"""The workflow profile (profiles/default/config.yaml) that every `snakemake` run of this
+workflow reads: scheduling settings only, so it can change the order of jobs but no result."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+PROFILE = ROOT / "profiles" / "default" / "config.yaml"
+# Settings that change when and in which order jobs run, never what a job computes.
+SCHEDULING_KEYS = {"scheduler", "max-jobs-per-timespan", "prioritize"}
+
+
+def _rule_names() -> set[str]:
+    text = "\n".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
+    return set(re.findall(r"^rule (\w+):", text, flags=re.M))
+
+
+def test_default_profile_holds_scheduling_settings_only():
+    prof = yaml.safe_load(PROFILE.read_text())
+    assert set(prof) <= SCHEDULING_KEYS, set(prof) - SCHEDULING_KEYS
+    assert prof["scheduler"] in ("greedy", "ilp")
+    # every prioritised target is a rule of the workflow (a typo would be silently ignored)
+    assert set(prof.get("prioritize", [])) <= _rule_names()
+
+
+def test_rate_limit_window_keeps_snakemakes_default_rate():
+    # Snakemake's default is 100 jobs per 1 s; the longer window must not throttle more.
+    n, span = re.fullmatch(r"(\d+)/(\d+)s", yaml.safe_load(PROFILE.read_text())[
+        "max-jobs-per-timespan"]).groups()
+    assert int(n) / int(span) >= 100 and int(span) > 1
+
+
+def test_pending_scheduler_timers_are_cancelled_when_the_run_ends():
+    # Without the hooks the process would wait for the last rate-limit window before exiting.
+    snakefile = (ROOT / "Snakefile").read_text()
+    for hook in ("onsuccess", "onerror"):
+        assert re.search(rf"^{hook}:\n\s+cancel_scheduler_timers\(\)", snakefile, flags=re.M)
+    assert "def cancel_scheduler_timers" in (ROOT / "workflow/rules/common.smk").read_text()
