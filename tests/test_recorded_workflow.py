@@ -208,6 +208,17 @@ def test_foreign_and_feature_level_subjects_run_next_to_simulated_ones(work):
         assert table.loc["WPB_rf", "ci_n_subjects"] == 4
         assert _planned(work) == {}
 
+        # A label annotation beside a feature-level table is an input of that import.
+        ann = work / "recorded/F01/T01.annotation.csv"
+        ann.write_text("t_start,t_end,behaviour\n0.0,1.0,HT\n")
+        try:
+            jobs = _planned(work)
+        finally:
+            ann.unlink()
+        assert jobs["import_features_hhi"] == 1
+        assert not {"torque_hhi", "segment_hhi", "features"} & set(jobs)
+        assert _planned(work) == {}
+
         # Editing one subject's import.yaml re-runs that subject's jobs and the aggregates.
         spec_path = work / "recorded/R01/import.yaml"
         spec = yaml.safe_load(spec_path.read_text())

@@ -263,6 +263,20 @@ def annotation_files(subject, study):
     return [str(p) for p in files if p.is_file()]
 
 
+def feature_annotation_files(subject):
+    """The existing ``<trial>.annotation.csv`` beside a `source: features` subject's tables
+    (its labels, read by the import): declared inputs, so adding or editing one re-runs
+    the subject's import.
+    """
+    files = []
+    for trial in HHI_TRIALS:
+        table = Path(feature_trial(subject, trial))
+        ann = table.with_name(table.name.split(".")[0] + ".annotation.csv")
+        if ann.is_file():
+            files.append(str(ann))
+    return files
+
+
 # ---------------------------------------------------------------- targets
 STAGES = config.get("stages", {})
 

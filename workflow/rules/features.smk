@@ -41,6 +41,7 @@ rule import_features_hhi:
     input:
         tables=lambda w: [feature_trial(w.subject, t) for t in HHI_TRIALS],
         spec=lambda w: [str(IMPORT_SPECS[w.subject])] if IMPORT_SPECS[w.subject] else [],
+        annotation=lambda w: feature_annotation_files(w.subject),
     output:
         features="results/hhi/features/{subject}.parquet",
         prov="results/hhi/features/{subject}.parquet.prov.json",
