@@ -409,8 +409,8 @@ def test_claim_table_p_equal_to_alpha_does_not_hold() -> None:
 def test_claim_table_duplicate_pair_rows_are_an_error() -> None:
     runs, pairs = _claim_case()
     pairs = pd.concat([pairs, pairs.iloc[:1]], ignore_index=True)  # FPB > FSB twice in a
-    with pytest.raises(ValueError, match=r"^claim_table: pair FPB > FSB missing for some "
-                                         r"splits\.$"):
+    with pytest.raises(ValueError, match=r"^claim_table: pairs table: pair FPB > FSB repeated "
+                                         r"for split\(s\) a; give exactly one row \(split, "):
         claim_table(runs, pairs, 88.0, 0.2)
 
 
