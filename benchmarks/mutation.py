@@ -81,6 +81,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_segmentation_hri.py",
         "tests/test_segmentation_branches.py",
         "tests/test_segmentation_mutation_kills.py",
+        "tests/test_segmentation_mutation_kills2.py",
     ],
 }
 
