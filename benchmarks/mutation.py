@@ -82,6 +82,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_segmentation_branches.py",
         "tests/test_segmentation_mutation_kills.py",
         "tests/test_segmentation_mutation_kills2.py",
+        "tests/test_segmentation_mutation_kills3.py",
     ],
 }
 
