@@ -8,10 +8,12 @@ equals its limit only up to float rounding of the sample times (0.6 - 0.4 =
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pytest
 import yaml
 
 from hapsal.segmentation import auto as A
@@ -68,7 +70,8 @@ def test_study_cfg_accepts_the_section_the_subsection_or_the_whole_config():
     assert A._study_cfg(CFG["hri"], "hri") is CFG["hri"]
 
 
-def test_detect_candidates_defaults_to_phhi():
+def _held_conflict():
+    """Static object, opposing forces and torques of 10 from t = 1 s to the end (+ dt)."""
     t = np.arange(6) * 0.5
     z = np.zeros(6)
     step = np.array([0.0, 0.0, 10.0, 10.0, 10.0, 10.0])
@@ -78,6 +81,74 @@ def test_detect_candidates_defaults_to_phhi():
     hhi = {**CFG["hhi"], "smoothing_s": 0.1, "baseline_window_s": 100.0,
            "baseline_quantile": 0.0, "restrict_to_airborne": False,
            "ct_force_threshold_N": 9.0, "cr_torque_threshold_Nm": 9.0}
-    # static object, opposing forces and torques of 10 from t = 1 s to the end (+ dt)
-    cand = A.detect_candidates(table, [], {"segmentation": {"hhi": hhi}})
+    return table, {"segmentation": {"hhi": hhi}}
+
+
+def test_detect_candidates_defaults_to_phhi():
+    table, cfg = _held_conflict()
+    cand = A.detect_candidates(table, [], cfg)
+    assert cand.columns.tolist() == ["t_start", "t_end", "behaviour"]
     assert cand.values.tolist() == [[1.0, 3.0, "CT"], [1.0, 3.0, "CR"]]
+
+
+def test_segment_trial_defaults_to_phhi():
+    table, cfg = _held_conflict()
+    seg = A.segment_trial(table, ["CT"], cfg)
+    assert seg.values.tolist() == [[1.0, 3.0, "CT", "auto"]]
+    assert seg.attrs["dropped"] == [{"t_start": 1.0, "t_end": 3.0, "behaviour": "CR",
+                                     "reason": "kind_not_expected"}]
+    assert seg.attrs["missing"] == []
+
+
+def test_detect_candidates_names_an_unknown_study():
+    table = pd.DataFrame({"time": [0.0, 1.0]})
+    # the pHRI subsection passes the key check (unknown studies are checked as pHRI)
+    with pytest.raises(ValueError, match="^" + re.escape(
+            "study='hrx': unknown study; use 'hhi' or 'hri'") + "$"):
+        A.detect_candidates(table, [], CFG["hri"], study="hrx")
+
+
+# ------------------------------------------------------------------ matching limits
+def _ct_then_cr(force_rows, torque_rows, **kw):
+    t = np.arange(10) * 0.5
+    z = np.zeros(10)
+    f = np.zeros(10)
+    f[force_rows] = 10.0
+    tq = np.zeros(10)
+    tq[torque_rows] = 10.0
+    table = pd.DataFrame({"time": t, "pos_x": z, "pos_y": z, "pos_z": z, "rot_x": z,
+                          "F_E_y": f, "F_E_z": z, "F_S_y": -f, "F_S_z": z,
+                          "tau_E_x": tq, "tau_S_x": -tq})
+    hhi = {**CFG["hhi"], "smoothing_s": 0.1, "baseline_window_s": 100.0,
+           "baseline_quantile": 0.0, "restrict_to_airborne": False,
+           "ct_force_threshold_N": 9.0, "cr_torque_threshold_Nm": 9.0,
+           "min_duration_s": 0.3, "gap_close_s": 0.2, **kw}
+    return A.segment_trial(table, ["CT", "CR"], {"hhi": hhi}, "hhi")
+
+
+def test_segment_trial_clips_an_overlap_within_the_tolerance():
+    # candidates CT [1, 3) and CR [2.5, 5): CR starts 0.5 s before CT ends, within 1 s
+    seg = _ct_then_cr(slice(2, 6), slice(5, 10), overlap_tolerance_s=1.0)
+    assert seg.values.tolist() == [[1.0, 3.0, "CT", "auto"], [3.0, 5.0, "CR", "auto"]]
+
+
+def test_segment_trial_clipped_episode_must_last_min_duration():
+    # candidates CT [1, 3) and CR [2, 3): CR clipped to [3, 3) lasts 0 s < 0.3 s; the
+    # longer CT alone is matched
+    seg = _ct_then_cr(slice(2, 6), slice(4, 6), overlap_tolerance_s=1.0)
+    assert seg.values.tolist() == [[1.0, 3.0, "CT", "auto"]]
+    assert seg.attrs["missing"] == [(1, "CR")]
+
+
+# ------------------------------------------------------------------ pHRI parking onset
+def test_wh_cp_onset_looks_only_inside_its_window():
+    from hapsal.segmentation.hri import wh_cp_onset
+
+    # human target near (x), robot target far (y): s = min(F_R.u, -F_H.u) with u = +y
+    s = np.array([0.0, 0, 0, 6, 2, 6, 50, 50, 50, 50])
+    sig = {"f_h": np.stack([np.zeros(10), -s], 1), "f_r": np.stack([np.zeros(10), s], 1),
+           "vel": np.zeros((10, 2))}
+    q0, human, robot = np.array([1.0, 1.0]), np.array([2.0, 1.0]), np.array([1.0, 3.0])
+    # window [0, 6): best rising split at 3 (gain 0 + 14^2/3), level 0: onset 3; the
+    # large values after the window must not move it
+    assert wh_cp_onset(sig, q0, robot, human, 0, 6, 1) == 3
