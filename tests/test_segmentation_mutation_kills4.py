@@ -152,3 +152,63 @@ def test_wh_cp_onset_looks_only_inside_its_window():
     # window [0, 6): best rising split at 3 (gain 0 + 14^2/3), level 0: onset 3; the
     # large values after the window must not move it
     assert wh_cp_onset(sig, q0, robot, human, 0, 6, 1) == 3
+
+
+# ------------------------------------------------------------------ pHHI extent and dip split
+def _hhi(n, dt, **cols):
+    z = np.zeros(n)
+    base = {c: z for c in ("pos_x", "pos_y", "pos_z", "rot_x", "F_E_y", "F_E_z", "F_S_y",
+                           "F_S_z", "tau_E_x", "tau_S_x")}
+    return pd.DataFrame({"time": np.arange(n) * dt, **base, **cols})
+
+
+def _hhi_cfg(**kw):
+    return {**CFG["hhi"], "smoothing_s": 0.1, "baseline_window_s": 100.0,
+            "baseline_quantile": 0.0, "restrict_to_airborne": False, **kw}
+
+
+def _on(masks):
+    return {k: np.flatnonzero(v).tolist() for k, v in masks.items()}
+
+
+def test_hhi_conflict_extent_onset_level_is_strict():
+    c = np.array([0.0, 1.0, 10.0, 10.0, 1.0, 0.0, 2.0, 10.0, 2.0, 0.0])
+    table = _hhi(10, 0.5, F_E_y=c, F_S_y=-c, tau_E_x=c, tau_S_x=-c)
+    cfg = _hhi_cfg(ct_force_threshold_N=9.0, cr_torque_threshold_Nm=9.0,
+                   ct_onset_force_N=1.0, cr_onset_torque_Nm=1.0)
+    # static object; opposition 1 = the onset level is not above it: the first conflict is
+    # its core (2, 3) only; the second grows over the 2s around its core (6-8)
+    m = _on(A.hhi_candidate_masks(table, cfg, []))
+    assert m["CT"] == [2, 3, 6, 7, 8] and m["CR"] == [2, 3, 6, 7, 8]
+
+
+def test_hhi_conflict_ends_at_motion_exactly_at_the_speed_limit():
+    c = np.array([0.0, 0.0, 10.0, 2.0, 2.0, 2.0])
+    p = np.array([0.0, 0.0, 0.0, 0.0, 0.5, 1.0])  # rate (dt 0.5 s): 0 0 0 0.5 1 1
+    table = _hhi(6, 0.5, pos_y=p, rot_x=p, F_E_y=c, F_S_y=-c, tau_E_x=c, tau_S_x=-c)
+    cfg = _hhi_cfg(ct_force_threshold_N=9.0, cr_torque_threshold_Nm=9.0,
+                   ct_onset_force_N=1.0, cr_onset_torque_Nm=1.0,
+                   ct_max_speed_m_s=0.5, cr_max_yaw_rate_rad_s=0.5,
+                   ht_speed_threshold_m_s=5.0, hr_yaw_rate_threshold_rad_s=5.0)
+    # core at sample 2; sample 3 moves at exactly the limit: motion, the conflict ends
+    m = _on(A.hhi_candidate_masks(table, cfg, []))
+    assert m["CT"] == [2] and m["CR"] == [2]
+
+
+def test_hhi_dip_split_only_for_repeated_kinds():
+    p = np.array([0.0, 2.0, 4.0, 4.5, 5.0, 7.0, 9.0])
+    # rate (central differences, dt 1 s): 2 2 1.25 0.5 1.25 2 2; peaks 2 on both sides,
+    # 0.5 x 2 = 1: sample 3 is a dip
+    table = _hhi(7, 1.0, pos_y=p, rot_x=p)
+    cfg = _hhi_cfg(ht_speed_threshold_m_s=0.1, hr_yaw_rate_threshold_rad_s=0.1,
+                   split_dip_ratio=0.5)
+    split = [0, 1, 2, 4, 5, 6]
+    whole = list(range(7))
+    m = _on(A.hhi_candidate_masks(table, cfg, ["HT", "HT", "HR", "HR"]))
+    assert (m["HT"], m["HR"]) == (split, split)
+    m = _on(A.hhi_candidate_masks(table, cfg, ["HT", "HR", "HT", "HR"]))
+    assert (m["HT"], m["HR"]) == (whole, whole)
+    m = _on(A.hhi_candidate_masks(table, cfg, ["HR", "HT", "HT"]))
+    assert (m["HT"], m["HR"]) == (split, whole)
+    m = _on(A.hhi_candidate_masks(table, cfg, ["HT", "HR", "HR"]))
+    assert (m["HT"], m["HR"]) == (whole, split)
