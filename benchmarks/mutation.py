@@ -84,6 +84,7 @@ MODULES: dict[str, list[str]] = {
         "tests/test_segmentation_mutation_kills2.py",
         "tests/test_segmentation_mutation_kills3.py",
         "tests/test_segmentation_mutation_kills4.py",
+        "tests/test_segmentation_mutation_kills5.py",
     ],
 }
 
