@@ -123,3 +123,14 @@ def test_label_samples_rejects_an_overlap_with_the_segment_before():
             "segments: must be sorted by t_start and non-overlapping; sort them and resolve "
             "overlaps (see load_annotation)") + "$"):
         A.label_samples(np.arange(5.0), seg)
+
+
+def test_segment_trial_events_missing_columns_full_text():
+    from hapsal.segmentation.hri import segment_trial_events
+
+    table = pd.DataFrame({"time": [0.0, 1.0], "pos_x": [0.0, 0.0], "pos_y": [0.0, 0.0]})
+    with pytest.raises(ValueError, match="^" + re.escape(
+            "torque table: missing column(s) ['F_H_x', 'F_H_y', 'F_R_x', 'F_R_y']; the torque "
+            "stage must write them (docs/data_formats.md, 'Torque table')") + "$"):
+        segment_trial_events(table, {"scenario": "TS1"}, {"events": {"reaction_s": 0.35,
+                                                                     "smoothing_s": 0.2}})
