@@ -85,6 +85,10 @@ MODULES: dict[str, list[str]] = {
         "tests/test_segmentation_hri.py",
         "tests/test_segmentation_branches.py",
         "tests/test_segmentation_mutation_kills.py",
+        "tests/test_segmentation_mutation_kills2.py",
+        "tests/test_segmentation_mutation_kills3.py",
+        "tests/test_segmentation_mutation_kills4.py",
+        "tests/test_segmentation_mutation_kills5.py",
     ],
 }
 
