@@ -70,16 +70,22 @@ def agreement(
     truth = label_samples(time, truth_segments)
     auto = np.where(auto == "", PAUSE, auto).astype(object)
     truth = np.where(truth == "", PAUSE, truth).astype(object)
-    unknown = sorted((set(auto) | set(truth)) - set(labels))
+    # integer codes in ``labels`` order (-1: not a label): sklearn's metrics then count
+    # integers instead of sorting and looking up strings frame by frame (same counts)
+    auto_code = pd.Categorical(auto, categories=labels).codes.astype(np.int64)
+    truth_code = pd.Categorical(truth, categories=labels).codes.astype(np.int64)
+    unknown = sorted(set(auto[auto_code < 0]) | set(truth[truth_code < 0]))
     if unknown:
         raise ValueError(
             f"agreement: segment behaviour(s) {unknown} are not in classes={classes}; pass the "
             f"study's behaviour classes"
         )
-    cm = confusion_matrix(truth, auto, labels=labels)
-    active = (auto != PAUSE) | (truth != PAUSE)
-    acc = float(np.mean(auto[active] == truth[active])) if active.any() else float("nan")
-    kappa = float(cohen_kappa_score(truth, auto, labels=labels))
+    codes = np.arange(len(labels))
+    cm = confusion_matrix(truth_code, auto_code, labels=codes)
+    active = (auto_code != codes[-1]) | (truth_code != codes[-1])
+    acc = (float(np.mean(auto_code[active] == truth_code[active])) if active.any()
+           else float("nan"))
+    kappa = float(cohen_kappa_score(truth_code, auto_code, labels=codes))
     return {
         "per_class": _per_class(cm, labels, classes), "accuracy": acc, "kappa": kappa,
         "n_frames": int(len(auto)), "confusion": cm, "labels": labels,
