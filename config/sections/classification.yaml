@@ -45,8 +45,11 @@ classification:
       scheme: one_repetition    # n_test_trials scenarios, one repetition each (the other trains); or 'trials'
       n_test_trials: 4          # the paper's 4 of 12 trials
     # WPB on the default split at these rates (Hz; integer divisors of hhi.sample_rate_hz);
-    # 1000 Hz is the extra target `snakemake wpb_rate_1000` (not in `all`).
-    rate_sensitivity_hz: [25, 50, 100, 250]
+    # 1000 Hz is the extra target `snakemake wpb_rate_1000` (not in `all`). 250 Hz is left
+    # out of the default run for the 2-core 10-minute budget (its forest alone took 75 s of
+    # one core on 142k rows, and scored 82.00% against 81.59-82.18% at 25-100 Hz, README);
+    # add it here on a larger machine.
+    rate_sensitivity_hz: [25, 50, 100]
     # Twin only: these sets also trained/tested on the twins' ground-truth labels (a separate
     # analysis; the default labels never come from the ground truth). [] disables it.
     label_ablation_feature_sets: [FPB, WPB]
