@@ -268,13 +268,10 @@ def feature_annotation_files(subject):
     (its labels, read by the import): declared inputs, so adding or editing one re-runs
     the subject's import.
     """
-    files = []
-    for trial in HHI_TRIALS:
-        table = Path(feature_trial(subject, trial))
-        ann = table.with_name(table.name.split(".")[0] + ".annotation.csv")
-        if ann.is_file():
-            files.append(str(ann))
-    return files
+    from hapsal.io.feature_tables import annotation_beside
+
+    files = (annotation_beside(feature_trial(subject, t)) for t in HHI_TRIALS)
+    return [str(p) for p in files if p.is_file()]
 
 
 # ---------------------------------------------------------------- targets

@@ -29,7 +29,7 @@ def cmd_features(args: argparse.Namespace) -> None:
 def cmd_import_features(args: argparse.Namespace) -> None:
     """Feature-level subject: per-trial tables of the 30 plane-based metrics (2.4.1)."""
     from hapsal.io.atomic import write_parquet
-    from hapsal.io.feature_tables import import_feature_subject
+    from hapsal.io.feature_tables import annotation_beside, import_feature_subject
     from hapsal.report.provenance import write_provenance
 
     io_cfg = _subject_io(args)
@@ -40,8 +40,7 @@ def cmd_import_features(args: argparse.Namespace) -> None:
         subj.get("sample_rate_hz"), subj.get("time_source", "column"),
     )
     write_parquet(table, args.out, metadata={"sample_rate_hz": rates})
-    extra = [Path(p).with_name(Path(p).name.split(".")[0] + ".annotation.csv")
-             for p in args.inputs]
+    extra = [annotation_beside(p) for p in args.inputs]
     spec = subj.get("import_spec")
     inputs = list(args.inputs) + [str(p) for p in extra if p.is_file()] + (
         [spec] if spec and Path(spec).is_file() else [])

@@ -41,6 +41,7 @@ log = logging.getLogger(__name__)
 
 __all__ = [
     "FEATURE_SUFFIXES",
+    "annotation_beside",
     "TABLE_2_4_RANK",
     "feature_order",
     "import_feature_subject",
@@ -68,6 +69,13 @@ RANGE_SLACK = 1e-9
 
 _FIX_ORDER = ("declare the column order in import.yaml features.order (table_2_4_rank, "
               "hapsal or the list of 30 names)")
+
+
+def annotation_beside(table: str | Path) -> Path:
+    """``<trial>.annotation.csv`` beside a feature table ``<trial>.<ext>`` (its labels when
+    the table has no label column); the file need not exist."""
+    table = Path(table)
+    return table.with_name(table.name.split(".")[0] + ".annotation.csv")
 
 
 def feature_order(order: str | Sequence[str] | None = None) -> list[str]:
@@ -210,7 +218,7 @@ def read_feature_trial(
         rate = float(sample_rate_hz) if sample_rate_hz else \
             1.0 / float(np.median(np.diff(time)))
     # labels
-    annotation = path.with_name(path.name.split(".")[0] + ".annotation.csv")
+    annotation = annotation_beside(path)
     if label_col in df.columns and annotation.is_file():
         raise input_error(path, f"column {label_col}", f"labels in the table and in "
                           f"{annotation.name}", "keep one of them")
