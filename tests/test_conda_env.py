@@ -18,6 +18,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from workflow_copy import copy_repo
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = ROOT / "workflow/envs/hapsal.yaml"
@@ -56,10 +57,13 @@ def test_dry_run_resolves_every_rules_env(tmp_path):
     (fake / "conda").write_text(FAKE_CONDA % {"p": tmp_path})
     (fake / "conda").chmod(0o755)
     env = {**os.environ, "PATH": f"{fake}{os.pathsep}{os.environ['PATH']}"}
+    # a scratch copy: the checkout's raw/ may hold a default run's dyads, which the tiny
+    # config's subject sheet does not list (the workflow rejects such orphan folders)
+    work = copy_repo(tmp_path / "work")
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "--list-conda-envs", "--sdm", "conda",
          "--cores", "1", "--configfile", "config/test/config.yaml"],
-        cwd=ROOT, env=env, capture_output=True, text=True)
+        cwd=work, env=env, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     rows = proc.stdout.split("environment\tcontainer\tlocation\n", 1)[1].strip().splitlines()
     assert len(rows) == 1  # every rule shares the one env file

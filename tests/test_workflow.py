@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -132,7 +131,6 @@ def test_two_runs_give_identical_bytes(tiny_run: Path, tmp_path_factory) -> None
 
 def test_slurm_profile_dry_runs(tmp_path) -> None:
     work = _copy_repo(tmp_path)
-    shutil.copytree(ROOT / "profiles", work / "profiles")
     proc = _snakemake(work, "--profile", "profiles/slurm", "-n")
     assert "simulate_hhi" in proc.stdout
 

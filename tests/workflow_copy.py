@@ -9,9 +9,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def copy_repo(dst: Path) -> Path:
-    """Copy the Snakefile, workflow, config and docs into ``dst`` (with an empty raw/)."""
+    """Copy the Snakefile, workflow, config, docs and profiles into ``dst`` (with an empty
+    raw/); the workflow profile profiles/default applies there as in the checkout."""
     dst.mkdir(parents=True, exist_ok=True)
-    for name in ("Snakefile", "workflow", "config", "docs"):
+    for name in ("Snakefile", "workflow", "config", "docs", "profiles"):
         src = ROOT / name
         if src.is_dir():
             shutil.copytree(src, dst / name)
