@@ -1,6 +1,7 @@
 """Section 3: per-rule time and peak memory from Snakemake's benchmark files; see run.py."""
 
 
+import re
 import sys
 from pathlib import Path
 from typing import Any
@@ -52,6 +53,46 @@ def read_stage_benchmarks(bench_dir: Path) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["rule", "job", "s", "max_rss", "cpu_time"])
 
 
+#: The line ``hapsal`` ends each job's log with (:func:`hapsal.cli.resources_line`).
+RESOURCES_LINE = re.compile(
+    r"hapsal: info: (?P<command>[\w-]+): resources: (?P<cpu>[\d.]+) CPU-s, "
+    r"(?P<start_up>[\d.]+) of them before the stage started; peak RSS (?P<rss>[\d.]+) MB")
+
+
+def read_job_resources(log_dir: Path) -> pd.DataFrame:
+    """Exact CPU seconds per job from the rules' logs ``<rule>.log`` / ``<rule>/<job>.log``.
+
+    One row per log with at least one resource line: ``rule, job`` (``all`` for a rule
+    with one job, as its benchmark file is named), ``exact_cpu_s`` and ``start_up_cpu_s``
+    (summed over the ``hapsal`` commands of the job), ``commands``. Snakemake's own
+    ``cpu_time`` samples the job for its first 15 s and then every 30 s, so it misses the
+    end of every long job; these are ``getrusage`` at each command's exit.
+    """
+    rows = []
+    log_dir = Path(log_dir)
+    files = ([(f, f.stem, "all") for f in sorted(log_dir.glob("*.log"))]
+             + [(f, f.parent.name, f.stem) for f in sorted(log_dir.glob("*/*.log"))]
+             if log_dir.is_dir() else [])
+    for f, rule, job in files:
+        hits = [m for m in map(RESOURCES_LINE.search, f.read_text(errors="replace")
+                               .splitlines()) if m]
+        if hits:
+            rows.append({"rule": rule, "job": job,
+                         "exact_cpu_s": sum(float(m["cpu"]) for m in hits),
+                         "start_up_cpu_s": sum(float(m["start_up"]) for m in hits),
+                         "commands": len(hits)})
+    return pd.DataFrame(rows, columns=["rule", "job", "exact_cpu_s", "start_up_cpu_s",
+                                       "commands"])
+
+
+def with_job_resources(jobs: pd.DataFrame, resources: pd.DataFrame) -> pd.DataFrame:
+    """``jobs`` (benchmark rows) with the exact CPU columns of ``resources`` (NaN if none)."""
+    out = jobs.merge(resources.drop(columns="commands"), on=["rule", "job"], how="left")
+    cols = ["exact_cpu_s", "start_up_cpu_s"]
+    out[cols] = out[cols].astype(float)  # an empty ``resources`` merges as object None
+    return out
+
+
 def summarise_stages(jobs: pd.DataFrame, rss_limit_mb: float = RSS_LIMIT_MB) -> dict[str, Any]:
     """Per rule: jobs, total s, mean s, max max_rss MB, total cpu s; 3 slowest; RSS flags.
 
@@ -62,6 +103,7 @@ def summarise_stages(jobs: pd.DataFrame, rss_limit_mb: float = RSS_LIMIT_MB) -> 
         return {"rules": [], "slowest": [], "flagged": [], "n_jobs": 0,
                 "total_s": 0.0, "cpu_s": 0.0, "rss_limit_mb": rss_limit_mb}
     g = jobs.groupby("rule", sort=True)
+    exact = "exact_cpu_s" in jobs.columns
     per = pd.DataFrame({
         "jobs": g.size(),
         "total_s": g["s"].sum(),
@@ -69,6 +111,8 @@ def summarise_stages(jobs: pd.DataFrame, rss_limit_mb: float = RSS_LIMIT_MB) -> 
         "max_s": g["s"].max(),
         "max_rss_mb": g["max_rss"].max(),
         "cpu_s": g["cpu_time"].sum(),
+        **({"exact_cpu_s": g["exact_cpu_s"].sum(min_count=1),
+            "start_up_cpu_s": g["start_up_cpu_s"].sum(min_count=1)} if exact else {}),
     }).sort_values(["total_s", "jobs"], ascending=[False, False], kind="mergesort")
     rules = [{"rule": str(r), **{k: (int(v) if k == "jobs" else float(v))
                                  for k, v in row.items()}}
@@ -81,6 +125,10 @@ def summarise_stages(jobs: pd.DataFrame, rss_limit_mb: float = RSS_LIMIT_MB) -> 
         "n_jobs": int(len(jobs)),
         "total_s": float(jobs["s"].sum()),
         "cpu_s": float(jobs["cpu_time"].sum()),
+        **({"exact_cpu_s": float(jobs["exact_cpu_s"].sum()),
+            "start_up_cpu_s": float(jobs["start_up_cpu_s"].sum()),
+            "jobs_without_resource_line": int(jobs["exact_cpu_s"].isna().sum())}
+           if exact else {}),
         "rss_limit_mb": rss_limit_mb,
     }
 
@@ -91,11 +139,19 @@ def print_stages(res: dict[str, Any], bench_dir: Path) -> None:
         print(f"no Snakemake benchmark files under {bench_dir} (run the workflow first)")
         return
     print(f"{res['n_jobs']} jobs in {bench_dir}; sum of job wall times {res['total_s']:.1f} s")
+    exact = "exact_cpu_s" in res
+    # "cpu s" is Snakemake's sampled cpu_time; "exact cpu s" the jobs' own getrusage line
     print(f"  {'rule':<26s} {'jobs':>5s} {'total s':>9s} {'mean s':>8s} {'max s':>8s} "
-          f"{'max RSS MB':>11s} {'cpu s':>8s}")
+          f"{'max RSS MB':>11s} {'cpu s':>8s}"
+          + (f" {'exact cpu s':>12s} {'start-up':>9s}" if exact else ""))
     for r in res["rules"]:
         print(f"  {r['rule']:<26s} {r['jobs']:>5d} {r['total_s']:>9.1f} {r['mean_s']:>8.1f} "
-              f"{r['max_s']:>8.1f} {r['max_rss_mb']:>11.1f} {r['cpu_s']:>8.1f}")
+              f"{r['max_s']:>8.1f} {r['max_rss_mb']:>11.1f} {r['cpu_s']:>8.1f}"
+              + (f" {r['exact_cpu_s']:>12.1f} {r['start_up_cpu_s']:>9.1f}" if exact else ""))
+    if exact:
+        print(f"  jobs' exact CPU {res['exact_cpu_s']:.1f} s, {res['start_up_cpu_s']:.1f} s of "
+              f"it before the stages started; {res['jobs_without_resource_line']} job(s) "
+              "without a resource line (a log from before it existed)")
     print(f"  slowest stages (total wall time): {', '.join(res['slowest'])}")
     if res["flagged"]:
         for f in res["flagged"]:

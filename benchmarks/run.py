@@ -98,9 +98,12 @@ from bench_scaling import (  # noqa: E402, F401
 )
 from bench_stages import (  # noqa: E402, F401
     BENCH_COLUMNS,
+    RESOURCES_LINE,
     print_stages,
+    read_job_resources,
     read_stage_benchmarks,
     summarise_stages,
+    with_job_resources,
 )
 from calibrate import calibrate, in_forests, print_calibration  # noqa: E402
 
@@ -259,7 +262,8 @@ def run_basic_sections(args: argparse.Namespace, n_samples: int, train_rows: int
 
     _header("3. Per-stage wall time and peak memory (Snakemake benchmark files)")
     bench_dir = args.results / "benchmarks"
-    stages = summarise_stages(read_stage_benchmarks(bench_dir))
+    stages = summarise_stages(with_job_resources(read_stage_benchmarks(bench_dir),
+                                                 read_job_resources(args.results / "logs")))
     print_stages(stages, bench_dir)
     return {"features": feat, "online": onl, "stages": stages}
 
@@ -304,15 +308,19 @@ def print_summary(report: dict[str, Any]) -> dict[str, Any]:
         txt = f"  calibration forest {cal['forest_cpu_s']:.2f} CPU-s"
         stages = report.get("stages")
         if stages and stages["rules"]:
-            # Snakemake's cpu_time samples the job's process tree and misses short-lived
-            # children, so it undercounts; the wall `s` of a one-thread job bounds its CPU
-            # from above (equal on an idle host). Both are given.
+            # Snakemake's cpu_time samples the job's process tree (every 0.5 s for 15 s,
+            # then every 30 s), so it misses the end of long jobs; the jobs' own resource
+            # lines (getrusage at exit) are exact. All three are given.
             summary["jobs_wall_s_in_forests"] = in_forests(stages["total_s"], cal)
             summary["jobs_cpu_time_s_in_forests"] = in_forests(stages["cpu_s"], cal)
             txt += (f"; default run: sum of job wall s {stages['total_s']:.0f} = "
                     f"{summary['jobs_wall_s_in_forests']:.1f} x forest, Snakemake cpu_time "
                     f"{stages['cpu_s']:.0f} = {summary['jobs_cpu_time_s_in_forests']:.1f} x "
                     "forest (cpu_time undercounts)")
+            if stages.get("exact_cpu_s"):
+                summary["jobs_exact_cpu_s_in_forests"] = in_forests(stages["exact_cpu_s"], cal)
+                txt += (f", jobs' exact CPU {stages['exact_cpu_s']:.0f} = "
+                        f"{summary['jobs_exact_cpu_s_in_forests']:.1f} x forest")
         if "noop" in report:
             dr = report["noop"]["dry_run"]
             # CPU seconds, like the forest's: both hold on a loaded host, wall does not

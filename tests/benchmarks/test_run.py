@@ -280,3 +280,36 @@ def test_job_overhead_runs_a_real_train_eval():
     # the CLI imports more than a bare interpreter, a whole job more than the CLI
     assert res["python_start"]["max_rss"] < res["cli_help"]["max_rss"]
     assert res["cli_help"]["max_rss"] < res["train_eval"]["max_rss"]
+
+
+def test_job_resources_are_read_from_rule_logs_and_summed_per_job(tmp_path):
+    from hapsal.cli import resources_line
+
+    # the line as the CLI writes it parses (the format is the contract between the two)
+    own = run.RESOURCES_LINE.search("hapsal: info: " + resources_line("segment", 0.5))
+    assert own is not None and own["start_up"] == "0.50" and float(own["cpu"]) > 0.0
+    line = ("hapsal: info: {c}: resources: {cpu} CPU-s, {su} of them before the stage "
+            "started; peak RSS 200.0 MB\n")
+    (tmp_path / "fit").mkdir()
+    # a job running two commands sums them; other log lines are ignored
+    (tmp_path / "fit" / "WPB.log").write_text(
+        "hapsal: info: train-eval: 4 rows\n" + line.format(c="train-eval", cpu="30.50", su="2.25")
+        + line.format(c="export-onnx", cpu="1.50", su="0.75"))
+    (tmp_path / "fit" / "FSB.log").write_text("a log from before the resource line\n")
+    (tmp_path / "manifest.log").write_text(line.format(c="manifest", cpu="0.90", su="0.60"))
+    res = run.read_job_resources(tmp_path)
+    assert sorted(map(tuple, res[["rule", "job"]].values)) == [("fit", "WPB"),
+                                                               ("manifest", "all")]
+    wpb = res.set_index("job").loc["WPB"]
+    assert wpb["exact_cpu_s"] == pytest.approx(32.0) and wpb["start_up_cpu_s"] == 3.0
+    assert wpb["commands"] == 2
+    jobs = pd.DataFrame({"rule": ["fit", "fit", "manifest"], "job": ["WPB", "FSB", "all"],
+                         "s": [40.0, 9.0, 1.0], "max_rss": [1.0, 1.0, 1.0],
+                         "cpu_time": [15.0, 8.0, 0.5]})
+    summ = run.summarise_stages(run.with_job_resources(jobs, res))
+    assert summ["exact_cpu_s"] == pytest.approx(32.9) and summ["cpu_s"] == pytest.approx(23.5)
+    assert summ["start_up_cpu_s"] == pytest.approx(3.6)
+    assert summ["jobs_without_resource_line"] == 1
+    fit = next(r for r in summ["rules"] if r["rule"] == "fit")
+    assert fit["exact_cpu_s"] == pytest.approx(32.0)  # the job without a line adds nothing
+    assert run.read_job_resources(tmp_path / "absent").empty

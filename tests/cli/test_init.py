@@ -98,3 +98,15 @@ def test_a_stage_reading_a_key_its_rule_did_not_pass_fails_naming_the_key(tmp_pa
         "to the rule's stage_params('features', ...) in workflow/rules/, or run the stage by "
         "hand with --config FILE (the whole config).")
     assert not (tmp_path / "f.parquet").exists()
+
+
+def test_resources_line_reports_cpu_and_start_up_in_the_format_benchmarks_parse():
+    import re
+
+    from hapsal.cli import resources_line
+
+    line = "hapsal: info: " + resources_line("segment", 0.5)
+    m = re.search(r"segment: resources: ([\d.]+) CPU-s, 0.50 of them before the stage "
+                  r"started; peak RSS ([\d.]+) MB", line)
+    assert m is not None, line
+    assert float(m[1]) > 0.0 and float(m[2]) > 1.0  # this test process: some CPU, > 1 MB

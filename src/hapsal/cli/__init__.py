@@ -159,13 +159,42 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _cpu_s() -> float:
+    """User + system CPU seconds of this process and its waited-for children so far."""
+    import resource
+
+    own, kids = (resource.getrusage(w) for w in (resource.RUSAGE_SELF,
+                                                   resource.RUSAGE_CHILDREN))
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def resources_line(command: str, start_up_cpu_s: float) -> str:
+    """The job's resource line: total CPU-s, CPU-s spent before the stage, peak RSS.
+
+    Snakemake's benchmark files sample the job every 0.5 s for 15 s and then every 30 s,
+    so a job's ``cpu_time`` misses what it spent after its last sample (about half of a
+    35-s forest job); this line, from ``getrusage`` at exit, is exact and
+    ``benchmarks/bench_stages.py`` reads it from the rule's log.
+    """
+    import resource
+
+    rss_kb = max(resource.getrusage(w).ru_maxrss for w in (resource.RUSAGE_SELF,
+                                                            resource.RUSAGE_CHILDREN))
+    return (f"{command}: resources: {_cpu_s():.2f} CPU-s, {start_up_cpu_s:.2f} of them "
+            f"before the stage started; peak RSS {rss_kb / 1024:.1f} MB")
+
+
 def main(argv: Sequence[str] | None = None) -> None:
+    """Run one subcommand; as a process (``argv`` None) it ends with its resource line."""
     args = build_parser().parse_args(argv)
     setup_logging(args.log_level)
+    start_up_cpu_s = _cpu_s()  # interpreter, imports and the parser, before the stage
     try:
         args.func(args)
     except ValueError as exc:  # HapsalInputError and friends: one line, no traceback
         raise CliError(str(exc)) from None
+    if argv is None:  # an in-process call (tests, a notebook) would report its host's usage
+        logging.getLogger("hapsal").info(resources_line(args.command, start_up_cpu_s))
 
 
 if __name__ == "__main__":
