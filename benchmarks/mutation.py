@@ -106,6 +106,7 @@ MODULES: dict[str, list[str]] = {
         "tests/hri/test_online_quality.py",
         "tests/hri/test_cohorts.py",
         "tests/hri/test_handover_sensitivity.py",
+        "tests/hri/test_deviations.py",
         # in-process `hapsal online-quality` / `cohort-redraws` (main([...]))
         "tests/cli/test_hri_validation.py",
     ],
@@ -152,8 +153,8 @@ PARTS: dict[str, tuple[str, list[str]]] = {
                             "controller.py"]),
     "hri.metrics": ("hri", ["task_metrics.py", "online_quality.py"]),
     "hri.online": ("hri", ["online.py"]),
-    # the study-level drivers (cohort re-draws, hand-over sensitivity): twin runs
-    "hri.studies": ("hri", ["cohorts.py", "handover_sensitivity.py"]),
+    # the study-level drivers (cohort re-draws, hand-over sensitivity, deviations): twin runs
+    "hri.studies": ("hri", ["cohorts.py", "deviations.py", "handover_sensitivity.py"]),
 }
 MODULES.update({name: MODULES[pkg] for name, (pkg, _) in PARTS.items()})
 
@@ -182,6 +183,9 @@ for _part in ("hri.control", "hri.metrics", "hri.online"):
         "each_forced_time_after_one_c1",
         "tests/hri/test_handover_sensitivity.py::test_without_a_classifier_only_the_oracle_"
         "is_run",
+        "tests/hri/test_deviations.py::test_trials_are_the_pipeline_validation_trials_of_each_"
+        "variant",
+        "tests/hri/test_deviations.py::test_the_force_floor_delays_the_first_estimate",
     ]
 
 STATUSES = ("killed", "survived", "timeout", "no tests", "skipped", "suspicious", "segfault")

@@ -28,4 +28,5 @@ rm_anova_hri: results/tables/rm_anova_hri.csv
 tukey_oracle_hri: results/tables/tukey_oracle_hri.csv
 online_quality_hri: results/tables/online_quality_hri.csv
 handover_sensitivity_hri: results/tables/handover_sensitivity_hri.csv
+deviations_hri: results/tables/deviations_hri.csv
 cohort_redraws_summary_hri: results/tables/cohort_redraws_hri_summary.csv

@@ -76,6 +76,13 @@ twin_hri:
   # as mean/min/max (results/tables/cohort_redraws_hri*.csv).
   cohort_redraws:
     R: 5
+  # Ours (in `all`): the deviations table of docs/chapter3_reading.md measured on the twin
+  # (hapsal.hri.deviations; results/tables/deviations_hri.csv): 12 config variants (the
+  # earlier readings, each fix alone, the default, the other additions changed alone) x every
+  # simulated validation subject x 3 scenarios x C1, C2, C3_oracle x repetitions. Cost at
+  # 2 repetitions: 1,296 short trials, about 80 s of CPU.
+  deviations:
+    repetitions: 2               # the validation plan's 2 (every C1/C2/C3_oracle trial)
   controller:
     K_A: 0.0167                  # admittance gain, m/(N s)   (3.2)
     tau_A: 0.054                 # admittance time constant, s

@@ -810,6 +810,14 @@ class CohortRedraws(Closed):
     R: Annotated[PosInt, _d("Number of re-drawn validation cohorts.")] = 5
 
 
+class Deviations(Closed):
+    """The deviations table (ours; hapsal.hri.deviations, docs/chapter3_reading.md)."""
+
+    repetitions: Annotated[PosInt, _d(
+        "First N repetitions of each scenario x condition (C1, C2, C3_oracle) of the "
+        "validation plan run per variant, for every simulated validation subject.")] = 2
+
+
 class TwinHri(Closed):
     """pHRI digital twin and robot controller (hapsal.twin.hri, hapsal.hri; Chapter 3)."""
 
@@ -826,6 +834,7 @@ class TwinHri(Closed):
         "Centred moving average of the speed before the 2% threshold test [s].")] = 0.1
     handover_sensitivity: HandoverSensitivity = HandoverSensitivity()
     cohort_redraws: CohortRedraws = CohortRedraws()
+    deviations: Deviations = Deviations()
     object: HriObject
     sensors: HriSensors
     geometry: Geometry

@@ -72,9 +72,12 @@ def test_import_features_cli_writes_a_features_table(tmp_path):
          str(tmp_path / "T01.mat"), str(tmp_path / "T02.mat"), "--classes", *CLASSES,
          "--out", str(out)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
-    # one INFO line with the counts (2 trials x 50 labelled rows, 25 HT + 25 CR each)
-    assert proc.stderr.strip() == ("hapsal: info: import-features: subject F01: 2 trial(s), "
-                                   "100 labelled sample(s); rows per class: CR=50, HT=50")
+    # one INFO line with the counts (2 trials x 50 labelled rows, 25 HT + 25 CR each), then
+    # the process's resource line
+    counts, resources = proc.stderr.strip().splitlines()
+    assert counts == ("hapsal: info: import-features: subject F01: 2 trial(s), "
+                      "100 labelled sample(s); rows per class: CR=50, HT=50")
+    assert resources.startswith("hapsal: info: import-features: resources: ")
     table = pd.read_parquet(out)
     assert list(table.columns) == ["subject", "trial", "scenario", "time", "label", *PB]
     assert table.groupby("trial")["scenario"].first().to_dict() == {"T01": "Sc4", "T02": "Sc5"}

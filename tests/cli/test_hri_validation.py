@@ -72,3 +72,20 @@ def test_cohort_redraws_writes_its_report_from_the_summary(tmp_path, monkeypatch
     assert "| F_H_AVE | ES1 | C3 vs C1: lower | 1 of 2 |" in text
     assert "| P_AVE | C3 vs C2 | 15.00 | 10.00 | 20.00 |" in text
     assert len(pd.read_csv(tmp_path / "s.csv")) == 2
+
+
+def test_deviations_writes_the_summary_and_trials_of_the_variants_asked(tmp_path):
+    out, trials = tmp_path / "t" / "deviations_hri.csv", tmp_path / "trials.csv"
+    cfg = tmp_path / "one_rep.yaml"  # 1 repetition: 2 variants x 3 scenarios x 3 conditions
+    cfg.write_text("twin_hri:\n  deviations:\n    repetitions: 1\n")
+    main(["deviations", "--config", str(cfg), "--subjects", "RV01:3001",
+          "--variants", "old", "fix_q_start", "--out", str(out), "--trials-out", str(trials)])
+    table, per = pd.read_csv(out), pd.read_csv(trials)
+    assert len(per) == 18 and set(per["condition"]) == {"C1", "C2", "C3_oracle"}
+    assert table[["variant", "window"]].values.tolist() == [
+        [v, w] for v in ("old", "fix_q_start")
+        for w in ("trial_end", "target_reached", "speed")]
+    assert (table["trials"] == 9).all()
+    assert (table.loc[table["variant"] == "old", "F_H_AVE_effect_vs_old_pp"] == 0).all()
+    prov = json.loads(Path(f"{out}.prov.json").read_text())
+    assert prov["stage"] == "deviations"

@@ -119,7 +119,7 @@ def test_segmentation_keys_follow_the_phri_method():
 def test_handover_drops_keep_only_the_validation_scenarios():
     cfg = {"twin_hri": {"validation": {"order": [], "scenarios": {}, "repetitions": 2}}}
     assert handover_drops(cfg) == ("validation.order", "validation.repetitions",
-                                   "cohort_redraws")
+                                   "cohort_redraws", "deviations")
 
 
 def test_command_line_flags():

@@ -41,7 +41,8 @@ def test_phri_subjects_add_the_chapter3_targets(tmp_path):
     plan = plan_of(tmp_path, TWO_DYADS + PHRI)
     ch3 = ["results/tables/segmentation_agreement_hri.csv", "results/hri/compare/ci.csv",
            "results/tables/anova_hri.csv", "results/tables/online_quality_hri.csv",
-           "results/tables/handover_sensitivity_hri.csv", *fig("fig3_7_confusion")]
+           "results/tables/handover_sensitivity_hri.csv", "results/tables/deviations_hri.csv",
+           *fig("fig3_7_confusion")]
     assert all_targets(plan, report=False)[-len(ch3):] == ch3
 
 

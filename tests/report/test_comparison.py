@@ -453,3 +453,33 @@ def test_segmentation_section_counts_the_trials_per_matched_sequence(tmp_path):
     assert sub[1] == "### Sequences matched by the segmentation"
     assert sub[2:] == lines[head + 1:head + 12]
     assert matched_sequence_lines({}, under_agreement=True) == []
+
+
+def test_deviations_rows_give_both_windows_the_effect_against_old_and_the_handover(tmp_path):
+    from hapsal.report.comparison import deviations_lines
+
+    rows = []
+    for variant, label, f, p, c2 in (("old", "earlier readings", 15.0, 33.0, -33.0),
+                                     ("fix_q_start", "old + Q_START", 21.5, 40.0, float("nan")),
+                                     ("new", "default", 24.0, 41.0, -50.0),
+                                     ("alt_ramp_1.0s", "ramp 1 s", 18.0, 40.0, -50.0)):
+        for window, shift in (("trial_end", 0.0), ("target_reached", 10.0), ("speed", 0.5)):
+            rows.append({"variant": variant, "label": label, "window": window, "trials": 108,
+                         "F_H_AVE_reduction_C3_oracle_vs_C1_pct": f + shift,
+                         "P_AVE_reduction_C3_oracle_vs_C1_pct": p + shift,
+                         "F_H_AVE_reduction_C2_vs_C1_pct": c2 + shift,
+                         "F_H_AVE_effect_vs_old_pp": f - 15.0, "P_AVE_effect_vs_old_pp": p - 33.0,
+                         "F_H_AVE_effect_vs_new_pp": f - 24.0, "P_AVE_effect_vs_new_pp": p - 41.0,
+                         "handover_mean_s": 1.04})
+    path = tmp_path / "deviations_hri.csv"
+    pd.DataFrame(rows).to_csv(path, index=False)
+    lines = deviations_lines({"deviations_hri": path})
+    assert "| old | earlier readings | 15.00 [25.00] | 33.00 [43.00] | +0.00 / +0.00 | 1.04 " \
+           "| -33.00 [-23.00] |" in lines
+    assert "| fix_q_start | old + Q_START | 21.50 [31.50] | 40.00 [50.00] | +6.50 / +7.00 | " \
+           "1.04 | — |" in lines
+    # an alt_* row changes one addition on the default: its effect is against new
+    assert "| alt_ramp_1.0s | ramp 1 s | 18.00 [28.00] | 40.00 [50.00] | -6.00 / -1.00 | 1.04 " \
+           "| -50.00 [-40.00] |" in lines
+    assert any("Trials per variant: 108." in x for x in lines)
+    assert deviations_lines({}) == []  # optional role: no section without it

@@ -102,16 +102,18 @@ def test_twin_parameters_rerun_only_their_twin(work, baseline):
     changed = _changed(work, baseline, {"twin_hhi": {"agents": {"max_force_n": 41.0}}})
     assert changed == {"simulate_hhi"} | ALWAYS
     # a validation-only setting leaves the training trials alone
+    # (the deviations table re-simulates every variant from the whole section)
     changed = _changed(work, baseline, {"twin_hri": {"validation": {"c2_robot_target": "E"}}})
-    assert changed == {"simulate_hri_validation"} | ALWAYS
+    assert changed == {"simulate_hri_validation", "deviations_hri"} | ALWAYS
     changed = _changed(work, baseline,
                        {"twin_hri": {"human": {"force_max_N": {"mean": 36.0}}}})
     assert changed == {"simulate_hri_training", "simulate_hri_validation",
-                       "handover_sensitivity_hri"} | ALWAYS
+                       "handover_sensitivity_hri", "deviations_hri"} | ALWAYS
 
 
 @pytest.mark.slow
 def test_task_metric_threshold_reruns_only_the_task_metrics(work, baseline):
     changed = _changed(work, baseline, {"twin_hri": {"task_threshold_frac": 0.03}})
-    # the hand-over sensitivity computes the same task metrics on its own trials
-    assert changed == {"task_metrics_hri", "handover_sensitivity_hri"} | ALWAYS
+    # the hand-over sensitivity and the deviations table compute the same task metrics on
+    # their own trials
+    assert changed == {"task_metrics_hri", "handover_sensitivity_hri", "deviations_hri"} | ALWAYS

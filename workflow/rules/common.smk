@@ -107,6 +107,7 @@ validation_trial = PLAN.validation_trial
 study_files = PLAN.study_files
 hri_online_trials = PLAN.hri_online_trials
 handover_sensitivity_subjects = PLAN.handover_sensitivity_subjects
+deviations_subjects = PLAN.deviations_subjects
 hri_fig39_trials = PLAN.hri_fig39_trials
 hri_fig39_truth = PLAN.hri_fig39_truth
 role_args = _targets.role_args

@@ -159,6 +159,32 @@ rule handover_sensitivity_hri:
         " --figure {params.stem} > {log} 2>&1"
 
 
+# Ours: the deviations table of docs/chapter3_reading.md measured on the twin, each
+# reading of the text changed alone (hapsal.hri.deviations; twin_hri.deviations).
+rule deviations_hri:
+    output:
+        table="results/tables/deviations_hri.csv",
+        trials="results/hri/deviations_trials.csv",
+        prov="results/tables/deviations_hri.csv.prov.json",
+        trials_prov="results/hri/deviations_trials.csv.prov.json",
+    log:
+        "results/logs/deviations_hri.log",
+    benchmark:
+        "results/benchmarks/deviations_hri/all.tsv"
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=30,
+    params:
+        cfg=stage_params("twin_hri", drop=("handover_sensitivity", "cohort_redraws")),
+        subjects=lambda w: " ".join(f"{s}:{seed_of(s)}" for s in deviations_subjects()),
+    shell:
+        "hapsal deviations --params-json {params.cfg:q} --subjects {params.subjects}"
+        " --out {output.table} --trials-out {output.trials} > {log} 2>&1"
+
+
 # Ours, not in `all`: `snakemake cohort_redraws_hri` re-draws the validation cohort
 # twin_hri.cohort_redraws.R times (new seeds) with the trained forest online in C3, and
 # reports each Section 3.2.2.1.1 statement as "holds in x of R" (hapsal.hri.cohorts).

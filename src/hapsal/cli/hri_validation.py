@@ -92,6 +92,23 @@ def cmd_handover_sensitivity(args: argparse.Namespace) -> None:
         write_provenance(out, [args.model] if args.model else [], cfg, "handover_sensitivity")
 
 
+def cmd_deviations(args: argparse.Namespace) -> None:
+    """The Chapter 3 deviations table on the twin (ours; docs/chapter3_reading.md)."""
+    from hapsal.hri.deviations import deviation_summary, deviation_trials
+    from hapsal.io.atomic import write_csv
+    from hapsal.report.provenance import write_provenance
+
+    cfg = _section(args, "twin_hri")
+    trials = deviation_trials(cfg, _subject_specs(args.subjects),
+                              cfg["deviations"]["repetitions"], ("C1", "C2", "C3_oracle"),
+                              args.variants)
+    table = deviation_summary(trials)  # computed before anything is written
+    write_csv(table, args.out)
+    write_csv(trials, args.trials_out)
+    for out in (args.out, args.trials_out):
+        write_provenance(out, [], cfg, "deviations")
+
+
 def _subject_specs(specs) -> list[tuple[str, int]]:
     out = []
     for spec in specs:
@@ -147,6 +164,17 @@ def add_commands(sub) -> None:
     p.add_argument("--trials-out", required=True)
     p.add_argument("--figure", required=True, help="figure stem (.png and .pdf)")
     p.set_defaults(func=cmd_handover_sensitivity)
+
+    p = sub.add_parser("deviations",
+                       help="Chapter 3 deviations table: each reading's effect on C3 vs C1 "
+                       "(ours)")
+    _add_config_args(p)
+    p.add_argument("--subjects", nargs="+", required=True, help="NAME:SEED of each subject")
+    p.add_argument("--variants", nargs="+", default=None,
+                   help="a subset of the variants (default all; hapsal.hri.deviations)")
+    p.add_argument("--out", required=True, help="summary: one row per variant x window")
+    p.add_argument("--trials-out", required=True, help="one row per variant x trial")
+    p.set_defaults(func=cmd_deviations)
 
     p = sub.add_parser("cohort-redraws",
                        help="3.2.2.1.1 statements over R re-drawn validation cohorts (ours)")

@@ -166,7 +166,7 @@ def _get(node: Any, key: str, section: str, path: str) -> Any:
 #: twin_hri keys neither twin reads (the task metrics, the hand-over sensitivity and the
 #: cohort re-draws have rules of their own).
 TWIN_HRI_NOT_SIMULATED = ("task_threshold_frac", "task_window", "task_speed_filter_s",
-                          "handover_sensitivity", "cohort_redraws")
+                          "handover_sensitivity", "cohort_redraws", "deviations")
 
 
 def segmentation_keys(config: dict, study: str) -> tuple[tuple[str, ...], tuple[str, ...],
@@ -195,9 +195,9 @@ def train_keys(study: str, model: str, default_split: bool = True) -> tuple[str,
 def handover_drops(config: dict) -> tuple[str, ...]:
     """twin_hri keys the hand-over sensitivity never reads: the validation plan's order,
     repetitions, conditions and C2 target (it reads only ``validation.scenarios``) and the
-    cohort re-draws."""
+    cohort re-draws and the deviations table."""
     return (*(f"validation.{k}" for k in config["twin_hri"]["validation"]
-              if k != "scenarios"), "cohort_redraws")
+              if k != "scenarios"), "cohort_redraws", "deviations")
 
 
 def q_start_flag(config: dict, value: Any, study: str) -> str:

@@ -233,6 +233,11 @@ class Plan:
         """The first ``twin_hri.handover_sensitivity.subjects`` simulated validation ones."""
         return self.subjects("hri", "validation", "simulated")[:self.handover_n]
 
+    def deviations_subjects(self) -> list[str]:
+        """Subjects of the deviations table: every simulated validation subject (the
+        variants re-simulate them, so recorded subjects cannot take part)."""
+        return self.subjects("hri", "validation", "simulated")
+
     @property
     def statistics_hri_tables(self) -> list[str]:
         """Tables of ``hapsal stats-hri``; with extra conditions (C3_oracle, ours) also the

@@ -62,6 +62,8 @@ def chapter3_targets(plan: Plan) -> list[str]:
         targets += ["results/tables/online_quality_hri.csv"]
     if plan.handover_sensitivity_subjects():
         targets += ["results/tables/handover_sensitivity_hri.csv"]
+    if plan.deviations_subjects():
+        targets += ["results/tables/deviations_hri.csv"]
     return targets + chapter3_figures(plan)
 
 
@@ -92,6 +94,8 @@ def hri_comparison_inputs(plan: Plan) -> list[str]:
         out.append("results/tables/online_quality_hri.csv")
     if plan.handover_sensitivity_subjects():
         out.append("results/tables/handover_sensitivity_hri.csv")
+    if plan.deviations_subjects():
+        out.append("results/tables/deviations_hri.csv")
     return out
 
 

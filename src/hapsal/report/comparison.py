@@ -572,6 +572,47 @@ def handover_sensitivity_lines(inputs: Mapping[str, Path]) -> list[str]:
     return lines
 
 
+def deviations_lines(inputs: Mapping[str, Path]) -> list[str]:
+    """The deviations table measured in this run (ours; :mod:`hapsal.hri.deviations`): per
+    variant the C3_oracle and C2 reductions against C1, windows ``trial_end``
+    [``target_reached``], the effect against ``old`` and the first hand-over."""
+    if "deviations_hri" not in inputs:
+        return []
+    dv = _read(inputs, "deviations_hri")
+    nan = float("nan")
+    by = {(r.variant, r.window): r for r in dv.itertuples()}
+
+    def pair(variant: str, col: str) -> str:
+        a, b = (getattr(by[variant, w], col, nan) for w in ("trial_end", "target_reached"))
+        return "—" if pd.isna(a) else f"{a:.2f} [{b:.2f}]"
+
+    lines = ["", "### The deviations table, measured (ours, twin-only)", "",
+             "Each reading of the text that the project makes its own changed alone "
+             "(`results/tables/deviations_hri.csv`; the sentences are quoted in "
+             "docs/chapter3_reading.md). C3_oracle stands in for C3 (no forest: control "
+             "separated from classification); reductions against C1 in %, window "
+             "`trial_end` [`target_reached`]; effect = the variant's C3_oracle reduction "
+             "minus `old`'s (`alt_*` rows: minus `new`'s; points, `trial_end`); hand-over "
+             "= mean time of the first "
+             "turn proactive. Trials per variant: "
+             f"{int(dv['trials'].iloc[0])}.", "",
+             "| variant | what changes | F_H_AVE red. | P_AVE red. | effect "
+             "(force / power) | hand-over (s) | C2 vs C1 F_H_AVE red. |",
+             "|---|---|---|---|---|---|---|"]
+    for variant in dict.fromkeys(dv["variant"]):
+        te = by[variant, "trial_end"]
+        ref = "new" if str(variant).startswith("alt_") else "old"
+        lines.append(
+            f"| {variant} | {te.label} | "
+            f"{pair(variant, 'F_H_AVE_reduction_C3_oracle_vs_C1_pct')} | "
+            f"{pair(variant, 'P_AVE_reduction_C3_oracle_vs_C1_pct')} | "
+            f"{getattr(te, f'F_H_AVE_effect_vs_{ref}_pp', nan):+.2f} / "
+            f"{getattr(te, f'P_AVE_effect_vs_{ref}_pp', nan):+.2f} | "
+            f"{te.handover_mean_s:.2f} | {pair(variant, 'F_H_AVE_reduction_C2_vs_C1_pct')} |")
+    lines += ["", "Paper (C3 vs C1): F_H_AVE 42.65 %, P_AVE 46.27 %; C2 between C1 and C3."]
+    return lines
+
+
 #: columns of the cohort re-draws' summary (:func:`hapsal.hri.cohorts.summarise_cohorts`)
 COHORT_SUMMARY_COLUMNS = ("kind", "metric", "scenario", "A", "B", "relation", "cohorts")
 
@@ -724,6 +765,7 @@ def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float,
     lines += _oracle_lines(inputs)
     lines += _online_lines(inputs)
     lines += handover_sensitivity_lines(inputs)
+    lines += deviations_lines(inputs)
     lines += cohort_pointer_lines(cohorts)
     lines += analysis_choice(inputs, alpha)
     return lines

@@ -39,6 +39,8 @@ INPUTS: dict[str, str] = {
     "tukey_oracle_hri": "optional: Tukey incl. C3_oracle",
     "online_quality_hri": "optional: online classification in the loop",
     "handover_sensitivity_hri": "optional: C3/C3_oracle vs C1 at forced hand-over times (ours)",
+    "deviations_hri": "optional: each reading of the text changed alone, C3_oracle vs C1 "
+                      "(ours)",
     "cohort_redraws_summary_hri": "optional: statements and reductions over the re-drawn "
                                   "validation cohorts of the last cohort_redraws_hri run",
 }

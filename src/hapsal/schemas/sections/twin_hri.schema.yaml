@@ -89,6 +89,17 @@ $defs:
     - vote_window
     - vote_hop
     type: object
+  Deviations:
+    additionalProperties: false
+    description: The deviations table (ours; hapsal.hri.deviations, docs/chapter3_reading.md).
+    properties:
+      repetitions:
+        default: 2
+        description: First N repetitions of each scenario x condition (C1, C2, C3_oracle) of the validation
+          plan run per variant, for every simulated validation subject.
+        minimum: 1
+        type: integer
+    type: object
   Familiarisation:
     additionalProperties: false
     properties:
@@ -463,6 +474,10 @@ $defs:
           R: 5
       controller:
         $ref: '#/$defs/Controller'
+      deviations:
+        $ref: '#/$defs/Deviations'
+        default:
+          repetitions: 2
       geometry:
         $ref: '#/$defs/Geometry'
       handover_sensitivity:
