@@ -8,7 +8,14 @@ import pytest
 
 from hapsal.config import load_workflow_config, validate_config
 from hapsal.plan.sheet import load_subject_sheet
-from hapsal.plan.study import build_plan, forward_chunks, rate_key, rate_runs, run_files
+from hapsal.plan.study import (
+    build_plan,
+    forward_chunks,
+    forward_runs,
+    rate_key,
+    rate_runs,
+    run_files,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 HEADER = "subject\tstudy\texperiment\tsource\tseed\tpath\n"
@@ -44,6 +51,15 @@ def test_forward_sizes_are_cut_in_chunks():
     assert forward_chunks(5, 2) == [[1, 2], [3, 4], [5]]
     assert forward_chunks(3, 6) == [[1, 2, 3]]
     assert forward_chunks(2, 1) == [[1], [2]]
+    # the size of all WPB features is the WPB forest itself: no job fits it
+    assert forward_chunks(5, 2, n_wpb=5) == [[1, 2], [3, 4]]
+    assert forward_chunks(6, 3, n_wpb=3) == [[1, 2, 4], [5, 6]]
+
+
+def test_forward_selection_of_every_wpb_feature_reuses_the_wpb_forest():
+    assert forward_runs(3, n_wpb=3) == {1: "results/hhi/forward/1", 2: "results/hhi/forward/2",
+                                        3: "results/hhi/classification/WPB_rf"}
+    assert forward_runs(2, n_wpb=30) == {1: "results/hhi/forward/1", 2: "results/hhi/forward/2"}
 
 
 def test_the_default_rate_reuses_the_classification_forest():

@@ -213,7 +213,10 @@ def chapter2_figures(results: str | Path, out_dir: str | Path, marks: Sequence[i
     runs = {f"{s}_rf": c / f"{s}_rf/confusion.csv"
             for s in FEATURE_SET_NAMES}
     runs |= {f"WPB_{m}": c / f"WPB_{m}/confusion.csv" for m in ("svm", "mlp")}
-    runs |= {f"forward_{int(k)}": r / f"hhi/forward/{int(k)}/confusion.csv"
+    # all ranked features = WPB itself, whose forest the workflow does not fit twice
+    n_wpb = len(pd.read_csv(r / "tables/mdi_ranking_hhi.csv"))
+    runs |= {f"forward_{int(k)}": (c / "WPB_rf" if int(k) == n_wpb
+                                   else r / f"hhi/forward/{int(k)}") / "confusion.csv"
              for k in pd.read_csv(forward)["n_features"]}
     chapter2_figures_from(runs, r / "tables/loso_confusion_hhi.csv", forward, out_dir, marks)
 

@@ -47,9 +47,20 @@ def rate_key(rate: float) -> str:
     return f"{float(rate):g}"
 
 
-def forward_chunks(forward_max: int, chunk: int) -> list[list[int]]:
-    """Subset sizes 1..``forward_max`` in consecutive chunks of ``chunk`` (one job each)."""
-    ns = list(range(1, forward_max + 1))
+def forward_runs(forward_max: int, n_wpb: int) -> dict[int, str]:
+    """Subset size 1..``forward_max`` -> run folder of the forward selection (2.5.3).
+
+    The first ``n_wpb`` MDI-ranked features are all of WPB, the set the ranking comes
+    from: that subset is the WPB forest of the classification table itself (same rows, same
+    features), not fitted twice."""
+    return {n: ("results/hhi/classification/WPB_rf" if n == n_wpb
+                else f"results/hhi/forward/{n}") for n in range(1, forward_max + 1)}
+
+
+def forward_chunks(forward_max: int, chunk: int, n_wpb: int | None = None) -> list[list[int]]:
+    """Subset sizes 1..``forward_max`` the forward jobs fit (all but ``n_wpb``, the WPB
+    forest itself: :func:`forward_runs`), in consecutive chunks of ``chunk`` (one job each)."""
+    ns = [n for n in range(1, forward_max + 1) if n != n_wpb]
     return [ns[i:i + chunk] for i in range(0, len(ns), chunk)]
 
 
@@ -85,6 +96,7 @@ class Plan:
     hhi_rate: float | None
     hhi_rate_key: str
     forward_n: list[int]
+    forward_runs: dict[int, str]
     forward_chunks: list[list[int]]
     hhi_splits: dict[str, list[str]]
     rate_runs: dict[str, str]
@@ -197,7 +209,7 @@ class Plan:
         return ({f"{s}_rf": f"results/hhi/classification/{s}_rf" for s in self.feature_sets}
                 | {f"WPB_{m}": f"results/hhi/classification/WPB_{m}" for m in ALT_MODELS}
                 | {f"L1O_{s}": f"results/hhi/loso/{s}" for s in self.hhi_subjects}
-                | {f"forward_{n}": f"results/hhi/forward/{n}" for n in self.forward_n})
+                | {f"forward_{n}": d for n, d in self.forward_runs.items()})
 
     @property
     def split_runs(self) -> list[tuple[str, str]]:
@@ -279,7 +291,10 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
     """The :class:`Plan` of a validated config and its subject sheet."""
     from hapsal.twin.hri import training_plan, validation_plan
 
+    from hapsal.features.sets import feature_set
+
     cls_hhi = config["classification"]["hhi"]
+    n_wpb = len(feature_set("WPB"))  # forward selection ranks WPB's features (MDI of WPB_rf)
     scenario = {f"T{i + 1:02d}": sc for i, sc in enumerate(config["hhi"]["trial_order"])}
     rate = cls_hhi["rate_hz"]  # null = full recording rate
     default_key = rate_key(rate if rate else config["hhi"]["sample_rate_hz"])
@@ -292,7 +307,8 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
         hhi_simulated=simulated, hhi_feature_level=sh.subjects(sheet, "hhi", source="features"),
         hhi_rate=rate, hhi_rate_key=default_key,
         forward_n=list(range(1, cls_hhi["forward_max"] + 1)),
-        forward_chunks=forward_chunks(cls_hhi["forward_max"], cls_hhi["forward_chunk"]),
+        forward_runs=forward_runs(cls_hhi["forward_max"], n_wpb),
+        forward_chunks=forward_chunks(cls_hhi["forward_max"], cls_hhi["forward_chunk"], n_wpb),
         hhi_splits=hhi_splits(scenario, cls_hhi["repeated_splits"]),
         rate_runs=rate_runs(cls_hhi["rate_sensitivity_hz"], default_key),
         ablation_sets=list(cls_hhi["label_ablation_feature_sets"]) if simulated else [],
