@@ -289,9 +289,8 @@ class Plan:
 
 def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
     """The :class:`Plan` of a validated config and its subject sheet."""
-    from hapsal.twin.hri import training_plan, validation_plan
-
     from hapsal.features.sets import feature_set
+    from hapsal.twin.hri import training_plan, validation_plan
 
     cls_hhi = config["classification"]["hhi"]
     n_wpb = len(feature_set("WPB"))  # forward selection ranks WPB's features (MDI of WPB_rf)
