@@ -116,6 +116,7 @@ MODULES: dict[str, list[str]] = {
         "tests/segmentation/test_hri_events.py",
         "tests/segmentation/test_stage.py",
         "tests/segmentation/test_sequences.py",
+        "tests/segmentation/test_readings.py",
         # in-process `hapsal segment` (main([...])): reaches segmentation.stage
         "tests/cli/test_segmentation.py",
     ],

@@ -26,6 +26,14 @@ segmentation:
     # drifting squeeze/stretch is no conflict. trailing_quantile: the earlier reading, opposing
     # forces above a trailing low quantile (baseline_* below), kept to measure both readings.
     conflict_reference: held_state
+    # Direction of a translation conflict (held_state only; docs/segmentation_pHHI.md).
+    # grasp: along the grasp axis z, as the paper describes its conflicts ("in opposite
+    # directions to each other along z-axis", 2.1.5); a lateral opposition shows in the
+    # torques. horizontal: "the direction of conflict" in the horizontal plane (y, z), and
+    # the rotation departure less half the couple of the handle forces (the share one wrist
+    # takes when it alone keeps the object from turning), so a lateral push-against-hold is
+    # a CT, not a CR. Both readings are measured in docs/segmentation_pHHI.md.
+    conflict_axes: grasp
     # held state = median over this long after a movement ends: the partners' settle dwell
     # plus the reaction before the next primitive (0.25 s + >= 0.15 s in the twin's agents,
     # Luce 1986 for simple reaction times), so no primitive can have begun yet

@@ -264,6 +264,10 @@ class SegmentationHhi(Closed):
     conflict_reference: Annotated[Literal["held_state", "trailing_quantile"], _d(
         "Reference of the conflict forces: departure from the held state (default) or "
         "opposition above a trailing quantile.")]
+    conflict_axes: Annotated[Literal["grasp", "horizontal"], _d(
+        "held_state: translation conflicts along the grasp axis z only (grasp), or in the "
+        "horizontal plane with the rotation departure less half the handle-force couple "
+        "(horizontal).")] = "grasp"
     reference_s: Annotated[Pos, _d(
         "Held state = median over this long after each considerable movement (s).")]
     release_fraction: Annotated[Fraction, _d(

@@ -20,7 +20,9 @@ from hapsal.plan.targets import (
 )
 
 ROOT = Path(__file__).resolve().parents[2]
-CH2 = ["results/tables/segmentation_agreement_hhi.csv", "results/tables/classification_hhi.csv",
+CH2 = ["results/tables/segmentation_agreement_hhi.csv",
+       "results/tables/segmentation_readings_hhi.csv",  # simulated dyads: the twin's truth
+       "results/tables/classification_hhi.csv",
        *fig("fig2_7_force_sets"), *fig("fig2_13_selected_subsets"),
        *fig("fig2_5_wrench_patterns"), "results/tables/repeated_splits_summary_hhi.csv",
        "results/tables/rate_sensitivity_hhi.csv", *fig("fig2_repeated_splits"),

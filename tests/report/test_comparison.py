@@ -483,3 +483,19 @@ def test_deviations_rows_give_both_windows_the_effect_against_old_and_the_handov
            "| -50.00 [-40.00] |" in lines
     assert any("Trials per variant: 108." in x for x in lines)
     assert deviations_lines({}) == []  # optional role: no section without it
+
+
+def test_segmentation_readings_rows_give_each_reading_its_recalls_and_kappa(tmp_path):
+    from hapsal.report.comparison import segmentation_readings_lines
+
+    rows = [{"reading": r, "configured": r == "grasp", "class": c, "recall": rec,
+             "precision": 0.5 if c == "CT" else 0.9, "kappa": k}
+            for r, k, recs in (("grasp", 0.79, (0.75, 0.61, 0.82, 0.80)),
+                               ("horizontal", 0.80, (0.75, 0.77, 0.83, 0.82)))
+            for c, rec in zip(("HT", "CT", "HR", "CR"), recs, strict=True)]
+    path = tmp_path / "readings.csv"
+    pd.DataFrame(rows).to_csv(path, index=False)
+    lines = segmentation_readings_lines({"segmentation_readings_hhi": path})
+    assert "| grasp | yes | 0.750 | 0.610 | 0.820 | 0.800 | 0.500 | 0.790 |" in lines
+    assert "| horizontal | no | 0.750 | 0.770 | 0.830 | 0.820 | 0.500 | 0.800 |" in lines
+    assert segmentation_readings_lines({}) == []

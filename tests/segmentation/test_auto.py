@@ -24,6 +24,11 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from segmentation_data import SEGMENTATION_CFG as CFG
+from segmentation_data import constant_squeeze as _constant
+from segmentation_data import drifting_squeeze as _drifting
+from segmentation_data import squeeze_trial as _trial
+from segmentation_data import with_couple as _with_couple
 from segmentation_data import write_annotation
 from sklearn.metrics import cohen_kappa_score
 
@@ -97,57 +102,6 @@ def test_detect_candidates_closes_gaps_before_dropping_short_runs(monkeypatch, s
 # departure from the held state, with its onset within 0.2 s; a squeeze alone is no conflict;
 # a conflict that ends by a compromise is matched to the documented alternative ``gave_way``.
 #
-CFG = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())["segmentation"]
-
-
-def _mj(t, t0, t1):
-    """Minimum-jerk 0 -> 1 between t0 and t1."""
-    s = np.clip((t - t0) / (t1 - t0), 0, 1)
-    return 10 * s**3 - 15 * s**4 + 6 * s**5
-
-
-def _trial(squeeze, conflict_N=0.0, t_on=8.0, t_yield=9.5, move_m=0.0, seed=0):
-    """16-s trial at 1 kHz: lift 5.0-5.5 s, put-down 14.0-14.5 s, 25-Hz camera.
-
-    ``squeeze(t)``: internal force (N, > 0 squeeze) along z. The conflict: S pulls along
-    -z with ``conflict_N`` (min-jerk rise over 0.5 s from ``t_on``) and E resists, so the
-    differential force (F_S_z - F_E_z) / 2 falls by ``conflict_N`` while the net force is
-    zero; at ``t_yield`` the push collapses (time constant 0.15 s). ``move_m`` > 0: the
-    conflict ends by a compromise, both partners then move the object by ``move_m`` along
-    world y in 1.2 s.
-    """
-    rng = np.random.default_rng(seed)
-    t = np.arange(0.0, 16.0, 0.001)
-    n = t.size
-    air = _mj(t, 5.0, 5.5) - _mj(t, 14.0, 14.5)
-    push = conflict_N * _mj(t, t_on, t_on + 0.5)
-    push = np.where(t < t_yield, push, conflict_N * np.exp(-(t - t_yield) / 0.15))
-    sq = squeeze(t) * air
-    y = move_m * _mj(t, t_yield, t_yield + 1.2)
-    cam = np.searchsorted(t, np.floor(t * 25.0) / 25.0 - 1e-12)
-
-    def noisy(x, s):
-        return x + rng.normal(0.0, s, n)
-
-    return pd.DataFrame({
-        "time": t, "pos_x": noisy(0.15 * air, 1e-3)[cam], "pos_y": noisy(y, 1e-3)[cam],
-        "pos_z": noisy(0 * t, 1e-3)[cam], "rot_x": noisy(0 * t, 5e-3)[cam],
-        "F_E_y": noisy(0 * t, 0.3), "F_S_y": noisy(0 * t, 0.3),
-        "F_E_z": noisy(-sq + push, 0.3), "F_S_z": noisy(sq - push, 0.3),
-        "tau_E_x": noisy(0 * t, 0.05), "tau_S_x": noisy(0 * t, 0.05),
-    })
-
-
-def _constant(t):
-    return np.full(t.size, 8.0)
-
-
-def _drifting(t):
-    # 6 N with a 1-N slow swing (period 6 s): the twin's OU squeeze has sd 1 N and a
-    # 2-s time constant, so this is a typical within-trial drift
-    return 6.0 + np.sin(2 * np.pi * t / 6.0)
-
-
 @pytest.mark.parametrize("squeeze", [_constant, _drifting], ids=["constant", "drifting"])
 def test_conflict_on_top_of_a_squeeze_is_detected_with_its_onset(squeeze):
     seg = segment_trial(_trial(squeeze, conflict_N=12.0), ["CT"], CFG, "hhi")
@@ -187,6 +141,44 @@ def test_a_compromise_ending_is_matched_to_the_gave_way_alternative():
                                {**CFG["hhi"], "sequence_alternatives": []}, "hhi")
     assert list(table_only["behaviour"]) == ["CT"]
     assert table_only.attrs["sequence"] == "table"
+
+
+# The two readings of a translation conflict's direction (segmentation.hhi.conflict_axes).
+# A lateral push against a hold: E pushes +y at its handle (z = +0.2 m), S holds with -y at
+# z = -0.2 m, so the handle forces form a couple C = tau_c_E_x + tau_c_S_x = -0.4 f about x
+# and S's wrist alone keeps the object from turning (tau_m_S_x = +0.4 f): the differential
+# torque (tau_S_x - tau_E_x) / 2 = 0.2 f although nobody twists against anybody.
+HORIZONTAL = {**CFG["hhi"], "conflict_axes": "horizontal"}
+
+
+def test_a_lateral_push_against_a_hold_is_a_ct_in_the_horizontal_reading_only():
+    lateral = _with_couple(_trial(_constant), lateral_N=12.0)
+    grasp = segment_trial(lateral, ["CR"], CFG, "hhi")
+    assert list(grasp["behaviour"]) == ["CR"]  # the holder's wrist torque, read as a twist
+    seg = segment_trial(lateral, ["CT"], HORIZONTAL, "hhi")
+    assert list(seg["behaviour"]) == ["CT"]
+    assert abs(seg["t_start"].iloc[0] - 8.0) <= 0.2 and 9.4 <= seg["t_end"].iloc[0] <= 9.75
+    # and it is no CR there: 0.2 f of differential torque is half the couple, all explained
+    assert len(segment_trial(lateral, ["CR"], HORIZONTAL, "hhi")) == 0
+
+
+def test_the_horizontal_reading_keeps_grasp_conflicts_twists_and_quiet_squeezes():
+    for squeeze in (_constant, _drifting):
+        seg = segment_trial(_with_couple(_trial(squeeze, conflict_N=12.0)), ["CT"], HORIZONTAL,
+                            "hhi")
+        assert list(seg["behaviour"]) == ["CT"] and abs(seg["t_start"].iloc[0] - 8.0) <= 0.2
+        assert len(segment_trial(_with_couple(_trial(squeeze)), ["CT"], HORIZONTAL,
+                                 "hhi")) == 0
+    # opposing wrist twists without lateral force: no couple to explain them, still a CR
+    twists = segment_trial(_with_couple(_trial(_constant), twist_Nm=2.0), ["CR"], HORIZONTAL,
+                           "hhi")
+    assert list(twists["behaviour"]) == ["CR"]
+    assert abs(twists["t_start"].iloc[0] - 8.0) <= 0.2
+
+
+def test_the_horizontal_reading_needs_the_couple_columns():
+    with pytest.raises(ValueError, match="tau_c_E_x"):
+        segment_trial(_trial(_constant), ["CT"], HORIZONTAL, "hhi")
 
 
 def test_sequence_slots_name_the_optional_departures_from_table_2_1():

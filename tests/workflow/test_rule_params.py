@@ -84,7 +84,8 @@ def test_svm_setting_reruns_only_the_svm(work, baseline):
 def test_hhi_segmentation_threshold_reruns_only_hhi_segments(work, baseline):
     changed = _changed(work, baseline,
                        {"segmentation": {"hhi": {"ct_force_threshold_N": 2.5}}})
-    assert changed == {"segment_hhi"} | ALWAYS
+    # the readings table segments the same trials under both readings of 2.1.5
+    assert changed == {"segment_hhi", "segmentation_readings_hhi"} | ALWAYS
 
 
 @pytest.mark.slow

@@ -130,3 +130,36 @@ rule matched_sequences_hhi:
     shell:
         "hapsal matched-sequences --provenance {input.prov} --sidecars {input.sidecar}"
         " --out {output.csv} > {log} 2>&1"
+
+
+# Ours (twin only): the pHHI segmentation under each reading of Section 2.1.5's conflict
+# direction, against the ground truth (hapsal.segmentation.readings).
+rule segmentation_readings_hhi:
+    input:
+        table=study_files(
+            "results/hhi/torque/{subject}/{trial}.parquet",
+            "hhi",
+            TRUTH_SUBJECTS["hhi"],
+        ),
+        truth=study_files(
+            "raw/hhi/{subject}/{trial}.truth.csv", "hhi", TRUTH_SUBJECTS["hhi"]
+        ),
+    output:
+        csv="results/tables/segmentation_readings_hhi.csv",
+        prov="results/tables/segmentation_readings_hhi.csv.prov.json",
+    log:
+        "results/logs/segmentation_readings_hhi.log",
+    benchmark:
+        "results/benchmarks/segmentation_readings_hhi/all.tsv"
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=20,
+    params:
+        cfg=SEGMENTATION["hhi"],
+        classes=CLASSES["hhi"],
+    shell:
+        "hapsal segmentation-readings --params-json {params.cfg:q} --torque {input.table}"
+        " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"

@@ -86,6 +86,22 @@ def cmd_agreement(args: argparse.Namespace) -> None:
     write_provenance(args.out, inputs, {"classes": classes}, "agreement")
 
 
+def cmd_segmentation_readings(args: argparse.Namespace) -> None:
+    """pHHI segmentation agreement with the twin's truth under each reading of 2.1.5."""
+    import pandas as pd
+
+    from hapsal.io.atomic import write_csv
+    from hapsal.report.provenance import write_provenance
+    from hapsal.segmentation.readings import readings_agreement
+
+    cfg = _section(args, "segmentation")
+    trials = ((pd.read_parquet(t), _read_json(Path(t).with_suffix(".json"))["scenario"],
+               pd.read_csv(g), t) for t, g in zip(args.torque, args.truth, strict=True))
+    table = readings_agreement(trials, cfg, args.classes)
+    write_csv(table, args.out)
+    write_provenance(args.out, [*args.torque, *args.truth], cfg, "segmentation-readings")
+
+
 def cmd_matched_sequences(args: argparse.Namespace) -> None:
     """Per trial, the behaviour sequence the pHHI matcher used (Table 2.1 or an alternative;
     hapsal.segmentation.sequences), from the segment files' provenance."""
@@ -121,6 +137,15 @@ def add_commands(sub) -> None:
                    "(twin_hri.controller.q_start; the workflow passes it): trial_start = "
                    "object position at the start message, estimate = at the turn proactive")
     p.set_defaults(func=cmd_segment)
+
+    p = sub.add_parser("segmentation-readings",
+                       help="pHHI segmentation vs ground truth under each reading of 2.1.5")
+    _add_config_args(p)
+    p.add_argument("--torque", nargs="+", required=True, help="pHHI torque tables (+ .json)")
+    p.add_argument("--truth", nargs="+", required=True, help="their .truth.csv, same order")
+    p.add_argument("--classes", nargs="+", required=True)
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_segmentation_readings)
 
     p = sub.add_parser("agreement", help="segmentation vs ground truth")
     p.add_argument("--torque", nargs="+", required=True)

@@ -41,7 +41,9 @@ def robustness_targets(plan: Plan) -> list[str]:
 
 
 def chapter2_targets(plan: Plan) -> list[str]:
-    return ["results/tables/segmentation_agreement_hhi.csv",
+    readings = (["results/tables/segmentation_readings_hhi.csv"] if plan.hhi_simulated
+                else [])
+    return ["results/tables/segmentation_agreement_hhi.csv", *readings,
             "results/tables/classification_hhi.csv",
             *chapter2_figures(plan), *robustness_targets(plan)]
 
@@ -114,6 +116,8 @@ def paper_comparison_inputs(plan: Plan, files: dict[str, str],
                   "ci_hhi", "dataset_prov_hhi", "segmentation_agreement_hhi"]
         if plan.hhi_raw_subjects:  # rule matched_sequences_hhi (segmentation.smk)
             roles.append("matched_sequences_hhi")
+        if plan.hhi_simulated:  # rule segmentation_readings_hhi (twin truth)
+            roles.append("segmentation_readings_hhi")
         if twin_sensitivity_run:
             roles.append("twin_sensitivity_claims_hhi")
         if plan.hhi_splits:

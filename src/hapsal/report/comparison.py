@@ -416,6 +416,32 @@ def robustness_section(inputs: Mapping[str, Path], rep: pd.DataFrame,
                   for r in sg.itertuples()]
         lines += ["", f"Frame accuracy (non-pause) {sg['accuracy'].iloc[0]:.3f}, Cohen's κ "
                   f"{sg['kappa'].iloc[0]:.3f}."]
+    lines += segmentation_readings_lines(inputs)
+    return lines
+
+
+def segmentation_readings_lines(inputs: Mapping[str, Path]) -> list[str]:
+    """The segmentation under each reading of the conflict direction (ours;
+    :mod:`hapsal.segmentation.readings`): recall of every class and kappa per reading."""
+    if "segmentation_readings_hhi" not in inputs:
+        return []
+    rd = _read(inputs, "segmentation_readings_hhi")
+    classes = list(dict.fromkeys(rd["class"]))
+    lines = ["", "### The two readings of a conflict's direction (ours, twin only)", "",
+             "Section 2.1.5: translation conflicts are \"changes in forces applied in the "
+             "direction of conflict\", \"in opposite directions to each other along z-axis\". "
+             "`grasp` reads z only (a lateral opposition shows in the torques); `horizontal` "
+             "reads the horizontal plane and takes from the rotation departure half the "
+             "couple of the handle forces (`segmentation.hhi.conflict_axes`; "
+             "`results/tables/segmentation_readings_hhi.csv`, docs/segmentation_pHHI.md). "
+             "Same trials, same truth; the configured reading is the table above.", "",
+             "| reading | configured | " + " | ".join(f"recall {c}" for c in classes)
+             + " | precision CT | κ |", "|---|---|" + "---|" * len(classes) + "---|---|"]
+    for reading, g in rd.groupby("reading", sort=False):
+        by = g.set_index("class")
+        lines.append(f"| {reading} | {'yes' if bool(g['configured'].iloc[0]) else 'no'} | "
+                     + " | ".join(f"{by.loc[c, 'recall']:.3f}" for c in classes)
+                     + f" | {by.loc['CT', 'precision']:.3f} | {g['kappa'].iloc[0]:.3f} |")
     return lines
 
 

@@ -26,6 +26,8 @@ INPUTS: dict[str, str] = {
     "rate_sensitivity_hhi": "optional: training-rate sensitivity",
     "label_ablation_hhi": "optional: label-source ablation",
     "segmentation_agreement_hhi": "optional: segmentation vs ground truth",
+    "segmentation_readings_hhi": "optional: segmentation vs ground truth under each reading "
+                                 "of the conflict direction (ours)",
     "matched_sequences_hhi": "optional: per trial, Table 2.1's sequence or the alternative",
     "twin_sensitivity_claims_hhi": "optional: claims over the twin variants of the last "
                                    "twin_sensitivity run (its claims summary)",

@@ -288,7 +288,10 @@ def _held_state(x: np.ndarray, time: np.ndarray, k: np.ndarray, t_begin: np.ndar
     r1 = np.stack([level[int(j)] for j in k]) if len(level) else r1
     ref1 = r1.reshape(x.shape)
     dep = np.abs(x - ref1) if x.ndim == 1 else np.linalg.norm(x - ref1, axis=1)
-    hit = quiet & (dep > core_level)
+    # a departure inside pass 1's own window is no conflict (pass 1's premise: no primitive
+    # begins there) but the settling of the hold itself, e.g. a squeeze still building up
+    # as the lift ends; counting it would leave the whole hold on pass 1's biased median
+    hit = quiet & ~first & (dep > core_level)
     t_hit = np.full(n_h, np.inf)
     np.minimum.at(t_hit, k[hit], time[hit])
     before = quiet & (time < t_hit[k] - reference_s)
@@ -382,6 +385,8 @@ def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
     """
     cols = ["time", "pos_x", "pos_y", "pos_z", "rot_x",
             "F_E_y", "F_E_z", "F_S_y", "F_S_z", "tau_E_x", "tau_S_x"]
+    if cfg.get("conflict_axes") == "horizontal":  # the couple of the handle forces
+        cols += ["tau_c_E_x", "tau_c_S_x"]
     _require_columns(table, cols, "pHHI segmentation")
     time = table["time"].to_numpy(float)
     dt = _sample_period(time)
@@ -442,11 +447,8 @@ def _hhi_conflicts_held_state(sm, time, dt, air, ht, hr, static_t, static_r, pos
                         float(cfg["ct_force_threshold_N"]))
     ref_r = _held_state(tau_int, time, k, t_begin, quiet, ref_s,
                         float(cfg["cr_torque_threshold_Nm"]))
-    # along the grasp axis z only: opposing lateral (y) forces at handles 0.4 m apart
-    # form a couple about x, which the torques tau_E_x, tau_S_x carry (CR), and which
-    # every rotation (HR) produces; opposing z forces move and turn nothing
-    rise_t = np.abs(f_int[:, 1] - ref_f[:, 1])
-    rise_r = np.abs(tau_int - ref_r)
+    rise_t, rise_r = _departures(sm, f_int - ref_f, tau_int - ref_r, time, k, t_begin, quiet,
+                                 ref_s, cfg)
     frac = float(cfg["release_fraction"])
     n_rel = _n(cfg["release_window_s"], dt)
     sup_t = air & _released(rise_t, float(cfg["ct_onset_force_N"]), frac, n_rel)
@@ -457,6 +459,28 @@ def _hhi_conflicts_held_state(sm, time, dt, air, ht, hr, static_t, static_r, pos
     cr = sup_r & (rise_r > cfg["cr_torque_threshold_Nm"])
     return (_conflict_extent(ct, sup_t, rise_t, ht, pose, *lim),
             _conflict_extent(cr, sup_r, rise_r, hr, pose, *lim))
+
+
+def _departures(sm, d_force, d_torque, time, k, t_begin, quiet, ref_s, cfg):
+    """(translation, rotation) departures from the held state, per ``conflict_axes``.
+
+    ``grasp``: the translation departure along the grasp axis z only (opposing lateral (y)
+    forces at handles 0.4 m apart form a couple about x, which the torques carry and which
+    every rotation produces), the rotation departure that of the differential torque.
+    ``horizontal``: the translation departure in the horizontal plane (y and z: "the
+    direction of conflict", Section 2.1.5, may be lateral), and the rotation departure
+    less what a static object needs to balance the couple of the handle forces: the couple
+    C = tau_c_E_x + tau_c_S_x (r x F of both handles about the centre) must be cancelled by
+    the wrists, and when one partner's wrist takes it all the differential torque is C/2,
+    so |C|/2 of it is no evidence of opposing twists.
+    """
+    if cfg["conflict_axes"] == "grasp":
+        return np.abs(d_force[:, 1]), np.abs(d_torque)
+    couple = sm("tau_c_E_x") + sm("tau_c_S_x")
+    d_couple = couple - _held_state(couple, time, k, t_begin, quiet, ref_s,
+                                    float(cfg["cr_torque_threshold_Nm"]))
+    return (np.hypot(d_force[:, 0], d_force[:, 1]),
+            np.maximum(np.abs(d_torque) - 0.5 * np.abs(d_couple), 0.0))
 
 
 def _hhi_conflicts_trailing_quantile(sm, time, dt, air, ht, hr, static_t, static_r, pose,

@@ -41,6 +41,14 @@ $defs:
         description: Trailing baseline window (s).
         exclusiveMinimum: 0
         type: number
+      conflict_axes:
+        default: grasp
+        description: 'held_state: translation conflicts along the grasp axis z only (grasp), or in the
+          horizontal plane with the rotation departure less half the handle-force couple (horizontal).'
+        enum:
+        - grasp
+        - horizontal
+        type: string
       conflict_reference:
         description: 'Reference of the conflict forces: departure from the held state (default) or opposition
           above a trailing quantile.'
