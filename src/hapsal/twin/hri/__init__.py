@@ -11,18 +11,28 @@ box only translates in the horizontal xy plane of the robot base frame.  Modules
   (:class:`hapsal.hri.controller.RobotController`), ground truth and logged events.
 """
 
-from hapsal.twin.hri.loop import (
-    CONDITIONS,
-    DATA_COLUMNS,
-    SimulatedHriTrial,
-    behaviour_segments,
-    simulate_training_trial,
-    simulate_validation_trial,
-)
-from hapsal.twin.hri.plans import load_config, training_plan, validation_plan
-from hapsal.twin.hri.subject import draw_subject, simulate_subject, trial_seed
+from importlib import import_module
+
+#: public name -> the submodule defining it; imported on first use (PEP 562), so reading a
+#: plan (the Snakefile's parse, ``hapsal.plan``) does not load the closed loop and SciPy
+_EXPORTS = {
+    **dict.fromkeys(("CONDITIONS", "DATA_COLUMNS", "SimulatedHriTrial", "behaviour_segments",
+                     "simulate_training_trial", "simulate_validation_trial"), "loop"),
+    **dict.fromkeys(("load_config", "training_plan", "validation_plan"), "plans"),
+    **dict.fromkeys(("draw_subject", "simulate_subject", "trial_seed"), "subject"),
+}
 
 __all__ = ["SimulatedHriTrial", "draw_subject", "simulate_subject", "trial_seed",
            "load_config", "training_plan", "validation_plan",
            "simulate_training_trial", "simulate_validation_trial", "behaviour_segments",
            "DATA_COLUMNS", "CONDITIONS"]
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])
