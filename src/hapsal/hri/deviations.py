@@ -34,7 +34,7 @@ import pandas as pd
 
 from hapsal.hri.task_metrics import METRICS, trial_task_metrics
 from hapsal.twin.hri.loop import simulate_validation_trial
-from hapsal.twin.hri.plans import get, section, validation_plan
+from hapsal.twin.hri.plans import get, section, target_xy, validation_plan
 from hapsal.twin.hri.subject import draw_subject
 from hapsal.twin.seeding import trial_seed
 
@@ -169,7 +169,7 @@ def _trial_row(cfg: dict, sim, frac: float, filt: float) -> dict:
     valid = sim.data["ctrl_target_valid"].to_numpy() == 1
     if valid.any():
         first = sim.data.loc[valid].iloc[0]
-        human0 = np.asarray(get(cfg, "geometry.targets")[sim.meta["human_targets"][0]], float)
+        human0 = target_xy(cfg, sim.meta["human_targets"][0])
         row["target_error_m"] = float(np.hypot(first["ctrl_target_x"] - human0[0],
                                                first["ctrl_target_y"] - human0[1]))
     both = trial_task_metrics(sim.data, sim.meta, frac, "trial_end", filt)
