@@ -33,3 +33,11 @@ def test_each_reading_segments_the_same_trial_and_pools_its_own_agreement(hand_m
     assert out.groupby("reading")["configured"].first().to_dict() == {"grasp": True,
                                                                        "horizontal": False}
     assert out.groupby("reading")["kappa"].nunique().eq(1).all()  # one pooled kappa each
+
+
+def test_a_trial_without_the_couple_columns_is_an_error_naming_its_file(hand_made):
+    cfg, table, truth = hand_made
+    bad = table.drop(columns=["tau_c_E_x", "tau_c_S_x"])
+    with pytest.raises(ValueError, match=r"^results/hhi/torque/S01/T01.parquet: .*tau_c_E_x"):
+        readings_agreement([(bad, "Sc4", truth, "results/hhi/torque/S01/T01.parquet")], cfg,
+                           ["HT", "CT", "HR", "CR"])

@@ -95,7 +95,7 @@ def cmd_segmentation_readings(args: argparse.Namespace) -> None:
     from hapsal.segmentation.readings import readings_agreement
 
     cfg = _section(args, "segmentation")
-    trials = ((pd.read_parquet(t), _read_json(Path(t).with_suffix(".json"))["scenario"],
+    trials = ((pd.read_parquet(t), _read_json(Path(t).with_suffix(".json")).get("scenario"),
                pd.read_csv(g), t) for t, g in zip(args.torque, args.truth, strict=True))
     table = readings_agreement(trials, cfg, args.classes)
     write_csv(table, args.out)

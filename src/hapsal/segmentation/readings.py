@@ -44,12 +44,16 @@ def readings_agreement(trials: Iterable[tuple[pd.DataFrame, str, pd.DataFrame, s
     """
     per: dict[str, list[dict]] = {name: [] for name in readings}
     for table, scenario, truth, name in trials:
-        expected = expected_sequence("hhi", scenario)
+        try:  # a bad trial: one error naming its file (nothing is written before the end)
+            expected = expected_sequence("hhi", scenario)
+            segs = {reading: segment_trial(table, expected, {**cfg, "hhi": {**cfg["hhi"],
+                                                                           **keys}}, "hhi")
+                    for reading, keys in readings.items()}
+        except (KeyError, ValueError) as exc:
+            raise ValueError(f"{name}: {exc}") from None
         time = table["time"].to_numpy()
-        for reading, keys in readings.items():
-            variant = {**cfg, "hhi": {**cfg["hhi"], **keys}}
-            res = agreement(time, segment_trial(table, expected, variant, "hhi"), truth,
-                            classes)
+        for reading, seg in segs.items():
+            res = agreement(time, seg, truth, classes)
             res["trial_file"] = str(name)
             per[reading].append(res)
     out = []
