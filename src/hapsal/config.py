@@ -21,8 +21,9 @@ key, the problem and the fix. :func:`load_config` = load + merge + validate.
 
 A rule's ``--params-json`` holds only the keys its stage reads (``stage_params``,
 :mod:`hapsal.plan.params`): :func:`params_section` checks the values given and returns them
-as a :class:`PassedSection`, with nothing merged in from a default config, so reading a key
-the rule did not pass is an error naming it (docs/stage_params.md).
+as its typed model (:func:`typed`, :mod:`hapsal.config_models`), with nothing merged in from a
+default config, so reading a key the rule did not pass is an error naming it
+(docs/stage_params.md). Stage functions take these models (attribute access), never dicts.
 """
 
 from __future__ import annotations
@@ -263,11 +264,8 @@ def section_from_file(path: str | Path, name: str) -> Any:
 def validate_section(name: str, data: Any, what: str = "config") -> Any:
     """Validate one section (``name`` in :data:`SECTIONS` or a core key such as
     ``features``) on its own, e.g. the JSON a rule passes to ``--params-json``; fills schema
-    defaults in place and returns ``data``. A :class:`PassedSection` (a rule's part of the
-    config, checked by :func:`params_section` when the stage read it) is returned as it is:
-    a stage does not re-validate what it was given, nor fill in keys its rule did not pass."""
-    if isinstance(data, PassedSection):
-        return data
+    defaults in place and returns ``data`` (a mapping: the boundary for a dict built by
+    hand; :func:`typed` then gives the model a stage takes)."""
     if name in (*SECTIONS, *OPTIONAL_SECTIONS):
         _check({name: data}, schema_file(name), what)
         return data
@@ -294,37 +292,18 @@ def load_config(files: tuple[str | Path, ...] | list[str | Path] = ()) -> dict:
     return validate_config(cli_config(files))
 
 
-class PassedSection(dict):
-    """A section as a rule passed it (``--params-json``): reading a key the rule did not
-    pass is a :class:`ConfigError` naming the key and the fix, instead of a silent fallback
-    to some default (issue 24: each rule passes each stage exactly the keys it reads).
-
-    Only ``[]`` is strict; ``.get(key, default)`` stays the code's reading of an optional
-    key (one the schema gives no default, which a validated config may lack).
-    """
-
-    def __init__(self, data: dict, where: str, what: str) -> None:
-        super().__init__({k: PassedSection(v, f"{where}.{k}", what) if isinstance(v, dict)
-                          else v for k, v in data.items()})
-        self.where, self.what = where, what
-
-    def __missing__(self, key: str) -> Any:
-        section, _, rest = f"{self.where}.{key}".partition(".")
-        raise ConfigError(
-            f"{self.what}: {section}.{rest}: not passed by the rule. Fix: add "
-            f"'{rest}' to the rule's stage_params({section!r}, ...) in workflow/rules/, or "
-            f"run the stage by hand with --config FILE (the whole config).")
-
-    def __reduce__(self):  # deepcopy/pickle keep the class and where it came from
-        return (PassedSection, (dict(self), self.where, self.what))
-
-
 def params_section(name: str, data: Any, what: str = "--params-json",
                    extra: tuple[str, ...] = ()) -> Any:
+    """:func:`params_dict` as the stage's typed model (:func:`typed`)."""
+    return typed(name, params_dict(name, data, what, extra), what, extra)
+
+
+def params_dict(name: str, data: Any, what: str = "--params-json",
+                extra: tuple[str, ...] = ()) -> Any:
     """A section exactly as a rule passed it (its ``--params-json``): validated for what it
     holds (types, bounds, allowed values; a key the schema requires may be left out, since
-    the rule passes only the keys its stage reads) and returned as a :class:`PassedSection`,
-    so the stage sees only those keys: nothing is merged in from a default config (the
+    the rule passes only the keys its stage reads) and returned as given, so the stage
+    sees only those keys: nothing is merged in from a default config (the
     Snakefile validated the whole config, defaults filled, before passing any part of it).
     Top-level keys in ``extra`` (e.g. a recorded subject's ``io.subject`` block, checked by
     ``import.schema.yaml``) are kept but not checked against the section schema."""
@@ -334,7 +313,7 @@ def params_section(name: str, data: Any, what: str = "--params-json",
            else schema_file("config"), what,
            sub=None if name in (*SECTIONS, *OPTIONAL_SECTIONS) else _core_key(name, what),
            partial=True)
-    return PassedSection(data, name, what) if isinstance(data, dict) else data
+    return data
 
 
 def _core_key(name: str, what: str) -> str:
@@ -344,10 +323,24 @@ def _core_key(name: str, what: str) -> str:
     return name
 
 
-def section_config(files: tuple[str | Path, ...] | list[str | Path], name: str) -> Any:
-    """One validated section of :func:`load_config`."""
+def typed(name: str, data: Any, what: str = "config", extra: tuple[str, ...] = ()) -> Any:
+    """Section ``name`` of a validated config as the typed model a stage takes
+    (:func:`hapsal.config_models.typed_section`: attribute access, values as given, a key
+    not passed is an error naming it)."""
+    from hapsal.config_models import typed_section
+
+    return typed_section(name, data, what, extra)
+
+
+def section_dict(files: tuple[str | Path, ...] | list[str | Path], name: str) -> Any:
+    """One validated section of :func:`load_config`, as a mapping (to merge over)."""
     cfg = load_config(files)
     if name not in cfg:
         raise ConfigError(f"{files[-1] if files else 'config'}: no section '{name}'. "
                           f"Fix: add it to config/sections/{name}.yaml or config/config.yaml.")
     return copy.deepcopy(cfg[name])
+
+
+def section_config(files: tuple[str | Path, ...] | list[str | Path], name: str) -> Any:
+    """One validated section of :func:`load_config`, typed (:func:`typed`)."""
+    return typed(name, section_dict(files, name), str(files[-1]) if files else "config")

@@ -21,9 +21,20 @@ keywords pydantic does not express (``uniqueItems``, ``contains``, ``minProperti
 
 from __future__ import annotations
 
+import functools
+import types
+import typing
 from typing import Annotated, Any, Literal
 
-from pydantic import MISSING, BaseModel, ConfigDict, Field, RootModel, StringConstraints
+from pydantic import (
+    MISSING,
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    RootModel,
+    StringConstraints,
+)
 
 from hapsal import protocol
 from hapsal.io import schema as io_schema
@@ -31,13 +42,41 @@ from hapsal.io import schema as io_schema
 # ----------------------------------------------------------------------------- base models
 
 
-class Closed(BaseModel):
+class _Section(BaseModel):
+    """A part of the config as a stage receives it (:func:`typed_section`): attribute access
+    to the values passed, in their types; a field the rule did not pass raises
+    :class:`hapsal.config.ConfigError` naming it instead of falling back to a default."""
+
+    _where: str = PrivateAttr("")
+    _what: str = PrivateAttr("config")
+    _raw: Any = PrivateAttr(None)
+
+    def __getattr__(self, item: str) -> Any:
+        if item in type(self).__pydantic_fields__:
+            from hapsal.config import ConfigError
+
+            where = object.__getattribute__(self, "__pydantic_private__") or {}
+            section, _, rest = f"{where.get('_where', '')}.{item}".lstrip(".").partition(".")
+            raise ConfigError(
+                f"{where.get('_what', 'config')}: {section}.{rest}: not passed by the rule. "
+                f"Fix: add '{rest}' to the rule's stage_params({section!r}, ...) in "
+                "workflow/rules/, or run the stage by hand with --config FILE (the whole "
+                "config).")
+        return super().__getattr__(item)
+
+    def as_dict(self) -> Any:
+        """The mapping this part was built from, in the config's own key order (for
+        provenance records and JSON params; do not modify it)."""
+        return self._raw
+
+
+class Closed(_Section):
     """An object whose unknown keys are errors (``additionalProperties: false``)."""
 
     model_config = ConfigDict(extra="forbid", strict=True)
 
 
-class Open(BaseModel):
+class Open(_Section):
     """An object that lets unknown keys through (the twins' sections, as before)."""
 
     model_config = ConfigDict(extra="allow", strict=True)
@@ -883,3 +922,94 @@ SECTION_MODELS: dict[str, type[BaseModel]] = {
     "statistics": Statistics,
     "twin_sensitivity": TwinSensitivity,
 }
+
+
+# ============================================================================ typed sections
+def _model_in(annotation: Any) -> tuple[str, type[_Section] | None]:
+    """(kind, model) of a field annotation: ``("model", M)`` for ``M`` (or ``M | MISSING``,
+    ``Annotated[M, ...]``), ``("dict", M)`` for ``dict[str, M]``, ``("list", M)`` for
+    ``list[M]``, else ``("leaf", None)``: the value is kept as it is."""
+    origin = typing.get_origin(annotation)
+    if origin is Annotated:
+        return _model_in(typing.get_args(annotation)[0])
+    if origin in (typing.Union, types.UnionType):
+        for arg in typing.get_args(annotation):
+            kind, model = _model_in(arg)
+            if model is not None:
+                return kind, model
+        return "leaf", None
+    if origin in (dict, list):
+        args = typing.get_args(annotation)
+        kind, model = _model_in(args[-1]) if args else ("leaf", None)
+        return (origin.__name__, model) if kind == "model" else ("leaf", None)
+    if isinstance(annotation, type) and issubclass(annotation, _Section):
+        return "model", annotation
+    return "leaf", None
+
+
+def _typed_value(annotation: Any, value: Any, where: str, what: str) -> Any:
+    kind, model = _model_in(annotation)
+    if kind == "model" and isinstance(value, dict):
+        return build(model, value, where, what)
+    if kind == "dict" and isinstance(value, dict):
+        return {k: build(model, v, f"{where}.{k}", what) if isinstance(v, dict) else v
+                for k, v in value.items()}
+    if kind == "list" and isinstance(value, list):
+        return [build(model, v, f"{where}.{i}", what) if isinstance(v, dict) else v
+                for i, v in enumerate(value)]
+    return value
+
+
+@functools.cache
+def _extra_item(model: type[_Section]) -> Any:
+    """Type of an :class:`Open` model's unknown keys (its ``__pydantic_extra__``
+    annotation, e.g. ``dict[str, Dist]``), Any when it declares none."""
+    if not issubclass(model, Open):
+        return Any
+    hint = typing.get_type_hints(model, include_extras=True).get("__pydantic_extra__")
+    return typing.get_args(hint)[-1] if hint is not None else Any
+
+
+def build(model: type[_Section], data: dict, where: str, what: str = "config",
+          extra: tuple[str, ...] = ()) -> _Section:
+    """``data`` (already validated: the Snakefile's or :func:`hapsal.config.params_section`'s
+    schema check) as an instance of ``model``, values kept exactly as given (no coercion, so
+    the same config gives the same bytes). A field absent from ``data`` raises on access,
+    unless it is optional without a default (``X | MISSING``), which reads as ``MISSING``.
+    Unknown keys are kept where the model lets them through (:class:`Open`, typed by its
+    ``__pydantic_extra__`` annotation) or where named in ``extra``."""
+    fields = model.__pydantic_fields__
+    values, extras = {}, {}
+    extra_item = _extra_item(model)
+    for key, value in data.items():
+        if key in fields:
+            values[key] = _typed_value(fields[key].annotation, value, f"{where}.{key}", what)
+        else:
+            extras[key] = _typed_value(extra_item, value, f"{where}.{key}", what)
+    for key, field in fields.items():
+        if key not in values and field.default is MISSING:
+            values[key] = MISSING
+    obj = model.__new__(model)
+    object.__setattr__(obj, "__dict__", values)
+    object.__setattr__(obj, "__pydantic_fields_set__", set(values))
+    object.__setattr__(obj, "__pydantic_extra__", extras if (
+        extras or model.model_config.get("extra") == "allow") else None)
+    object.__setattr__(obj, "__pydantic_private__",
+                       {"_where": where, "_what": what, "_raw": data})
+    return obj
+
+
+def typed_section(name: str, data: Any, what: str = "config",
+                  extra: tuple[str, ...] = ()) -> Any:
+    """Section ``name`` (a key of :data:`SECTION_MODELS` or a core key: ``features``,
+    ``figures``, ``hhi`` ...) of a validated config as its typed model (:func:`build`);
+    anything not a mapping (a scalar core key) is returned as it is."""
+    if not isinstance(data, dict):
+        return data
+    model = SECTION_MODELS.get(name)
+    if model is None:
+        field = CoreConfig.__pydantic_fields__.get(name)
+        kind, model = _model_in(field.annotation) if field is not None else ("leaf", None)
+        if kind != "model":
+            return data
+    return build(model, data, name, what, extra)

@@ -29,6 +29,7 @@ import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 
 class CliError(SystemExit):
@@ -40,21 +41,36 @@ class CliError(SystemExit):
 
 
 # ----------------------------------------------------------------------------- helpers
-def _section(args: argparse.Namespace, name: str) -> dict:
-    """The config section ``name``: the part --params-json holds (nothing merged in), or
-    --config merged over the defaults; either way validated (:mod:`hapsal.config`)."""
-    from hapsal.config import params_section, section_config
+def _section(args: argparse.Namespace, name: str) -> Any:
+    """The config section ``name`` as the stage's typed model (:func:`hapsal.config.typed`):
+    the part --params-json holds (nothing merged in), or --config merged over the defaults;
+    either way validated once, here (:mod:`hapsal.config`)."""
+    from hapsal.config import typed
+
+    return typed(name, _section_dict(args, name), _section_source(args))
+
+
+def _section_source(args: argparse.Namespace) -> str:
+    if getattr(args, "params_json", None):
+        return "--params-json"
+    files = args.config if isinstance(args.config, list) else [args.config]
+    return str(files[-1])
+
+
+def _section_dict(args: argparse.Namespace, name: str) -> dict:
+    """:func:`_section` as the validated mapping (to merge an import.yaml over)."""
+    from hapsal.config import params_dict, section_dict
 
     if getattr(args, "params_json", None):
         # A recorded subject's io also carries its import.yaml block (`subject`, checked
         # against import.schema.yaml when the spec is read).
-        return params_section(name, json.loads(args.params_json),
-                              extra=("subject",) if name == "io" else ())
+        return params_dict(name, json.loads(args.params_json),
+                           extra=("subject",) if name == "io" else ())
     files = args.config if isinstance(args.config, list) else [args.config]
     for f in files:
         if not Path(f).exists():
             raise CliError(f"{f}: config file not found. Fix: pass --config or --params-json.")
-    return section_config(files, name)
+    return section_dict(files, name)
 
 
 def _pairs(inputs: Sequence[str], outputs: Sequence[str]) -> list[tuple[str, str]]:
@@ -85,9 +101,15 @@ def _add_config_args(p: argparse.ArgumentParser) -> None:
                    help="the keys of the stage's config section its rule passes, as JSON")
 
 
-def _subject_io(args: argparse.Namespace) -> dict:
-    """The io section, merged with --import-spec (a subject's import.yaml) if given."""
-    return _with_import_spec(args, _section(args, "io"))
+def _subject_io(args: argparse.Namespace) -> Any:
+    """The io section (typed), merged with --import-spec (a subject's import.yaml) if given."""
+    return _typed_io(_with_import_spec(args, _section_dict(args, "io")), _section_source(args))
+
+
+def _typed_io(io_cfg: dict, what: str) -> Any:
+    from hapsal.config import typed
+
+    return typed("io", io_cfg, what, extra=("subject",))
 
 
 def _with_import_spec(args: argparse.Namespace, io_cfg: dict) -> dict:
@@ -99,22 +121,23 @@ def _with_import_spec(args: argparse.Namespace, io_cfg: dict) -> dict:
     return io_cfg
 
 
-def _raw_io(args: argparse.Namespace) -> dict | None:
+def _raw_io(args: argparse.Namespace) -> Any:
     """How a stage whose ``--params-json`` is another section reads raw trials: the io of
     ``--io-json`` (the rule passes the subject's own, as to its torque job) or of
-    ``--config``, merged with ``--import-spec`` if given; None if neither flag is given
-    (the sidecars are then read as they are)."""
+    ``--config``, merged with ``--import-spec`` if given (typed); None if neither flag is
+    given (the sidecars are then read as they are)."""
     if getattr(args, "io_json", None):
-        from hapsal.config import params_section
+        from hapsal.config import params_dict
 
-        io_cfg = params_section("io", json.loads(args.io_json), what="--io-json",
-                                extra=("subject",))
-        return _with_import_spec(args, io_cfg)
+        io_cfg = params_dict("io", json.loads(args.io_json), what="--io-json",
+                             extra=("subject",))
+        return _typed_io(_with_import_spec(args, io_cfg), "--io-json")
     if not getattr(args, "import_spec", None):
         return None
-    from hapsal.config import section_config
+    from hapsal.config import section_dict
 
-    return _with_import_spec(args, section_config(args.config, "io"))
+    return _typed_io(_with_import_spec(args, section_dict(args.config, "io")),
+                     str(args.config[-1]))
 
 
 def _add_raw_io_args(p: argparse.ArgumentParser) -> None:
