@@ -160,13 +160,14 @@ def test_a_stage_outside_a_workflow_directory_needs_its_config_given(tmp_path, m
     # a section is validated as given: whole, it passes; partial (a rule passes only the
     # keys its stage reads), it passes too, and reading a key left out names it and the fix
     whole = yaml.safe_load((ROOT / "config/sections/statistics.yaml").read_text())["statistics"]
-    assert params_section("statistics", {**whole, "alpha": 0.01})["alpha"] == 0.01
+    assert params_section("statistics", {**whole, "alpha": 0.01}).alpha == 0.01
     part = params_section("statistics", {"alpha": 0.01})
-    assert part == {"alpha": 0.01}  # nothing merged in from a default config
+    assert part.as_dict() == {"alpha": 0.01}  # nothing merged in from a default config
+    assert part.model_fields_set == {"alpha"}
     with pytest.raises(ConfigError, match=r"^--params-json: statistics.effect_size: not passed "
                                           r"by the rule. Fix: add 'effect_size' to the rule's "
                                           r"stage_params\('statistics', ...\)"):
-        part["effect_size"]
+        part.effect_size
     # the values given are still checked
     with pytest.raises(ConfigError, match="statistics.alpha: 1.5 is greater than"):
         params_section("statistics", {"alpha": 1.5})

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import yaml
 
 # ------------------------------------------------------------------------------------------
@@ -98,3 +99,71 @@ def test_the_studies_share_exactly_the_train_eval_keys():
     cls = _shipped()["classification"]
     assert HhiStudy.model_validate(cls["hhi"]).forward_max == cls["hhi"]["forward_max"] == 30
     assert HriStudy.model_validate(cls["hri"]).classes == ["WH", "CD", "CP"]
+
+
+# ------------------------------------------------------------------ typed stage sections
+def _default(name):
+    from hapsal.config import load_config
+
+    return load_config([str(ROOT / "config/config.yaml")])[name]
+
+
+def test_a_typed_section_keeps_every_value_exactly_as_given():
+    """No coercion: an int stays an int, a list stays the same list object, the key order
+    of the mapping it was built from is kept (the same config gives the same bytes)."""
+    from hapsal.config import typed
+
+    data = {"hhi": {"smoothing_s": 1, "sequence_alternatives": ["displaced"]}}
+    seg = typed("segmentation", data, what="--params-json")
+    assert type(seg.hhi.smoothing_s) is int and seg.hhi.smoothing_s == 1
+    assert seg.hhi.sequence_alternatives is data["hhi"]["sequence_alternatives"]
+    assert seg.as_dict() is data and seg.hhi.as_dict() is data["hhi"]
+    twin = typed("twin_hhi", _default("twin_hhi"))
+    assert list(twin.scenarios) == list(_default("twin_hhi")["scenarios"])
+    assert twin.scenarios["Sc1"].experimenter == _default("twin_hhi")["scenarios"]["Sc1"][
+        "experimenter"]
+    assert twin.dyad.experimenter.stiffness_n_per_m.mean == _default("twin_hhi")["dyad"][
+        "experimenter"]["stiffness_n_per_m"]["mean"]
+
+
+def test_reading_a_key_the_rule_did_not_pass_names_it_and_the_fix():
+    from hapsal.config import ConfigError, typed
+
+    seg = typed("segmentation", {"hhi": {"smoothing_s": 0.05}}, what="--params-json")
+    with pytest.raises(ConfigError, match=r"^--params-json: segmentation\.hhi\.lift_height_m: "
+                                          r"not passed by the rule\. Fix: add "
+                                          r"'hhi\.lift_height_m' to the rule's stage_params"):
+        seg.hhi.lift_height_m
+    with pytest.raises(ConfigError, match=r"segmentation\.hri: not passed"):
+        seg.hri
+    with pytest.raises(AttributeError):  # a name no model declares is a plain typo
+        seg.hhi.smothing_s
+
+
+def test_an_optional_key_left_out_reads_as_missing_and_extras_stay_readable():
+    """``X | MISSING`` fields absent from a validated config are MISSING (not an error);
+    keys an Open model lets through, and io's ``subject`` block, are attributes."""
+    from pydantic import MISSING
+
+    from hapsal.config import typed
+
+    io = typed("io", {**_default("io"), "subject": {"import_spec": "raw/S1/import.yaml"}},
+               extra=("subject",))
+    assert typed("stages", {}).report is MISSING  # optional, no default, left out
+    assert io.checks.rest_tilt.max_deg == _default("io")["checks"]["rest_tilt"]["max_deg"]
+    assert io.subject == {"import_spec": "raw/S1/import.yaml"}
+    hold = typed("twin_hhi", {"agents": {"hold": {"min_hold_s": 0.5, "custom_s": 2.0}}})
+    assert hold.agents.hold.custom_s == 2.0 and hold.agents.hold.min_hold_s == 0.5
+
+
+def test_a_typed_section_survives_copy_and_pickle():
+    import copy
+    import pickle
+
+    from hapsal.config import ConfigError, typed
+
+    seg = typed("segmentation", {"hhi": {"smoothing_s": 0.05}}, what="--params-json")
+    for other in (copy.deepcopy(seg), pickle.loads(pickle.dumps(seg))):
+        assert other.hhi.smoothing_s == 0.05 and other.as_dict() == seg.as_dict()
+        with pytest.raises(ConfigError, match="not passed by the rule"):
+            other.hhi.lift_height_m
