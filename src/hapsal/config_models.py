@@ -73,13 +73,13 @@ class _Section(BaseModel):
 class Closed(_Section):
     """An object whose unknown keys are errors (``additionalProperties: false``)."""
 
-    model_config = ConfigDict(extra="forbid", strict=True)
+    model_config = ConfigDict(extra="forbid", strict=True, defer_build=True)
 
 
 class Open(_Section):
     """An object that lets unknown keys through (the twins' sections, as before)."""
 
-    model_config = ConfigDict(extra="allow", strict=True)
+    model_config = ConfigDict(extra="allow", strict=True, defer_build=True)
 
 
 # ----------------------------------------------------------------------------- scalar types
