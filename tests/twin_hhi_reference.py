@@ -12,11 +12,15 @@ it no longer the loop the compiled one was checked against.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hapsal.twin.hhi.truth import _K_FOLLOW, _K_HOLD, _K_IDLE, _K_R, _K_T, _K_UD
 from hapsal.twin.minjerk import mj_scalar
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
 
 
 class _Agent:
@@ -28,7 +32,7 @@ class _Agent:
     wrist torque: tau_w = kf [Kr e_R + Dr (w_d - w)]_sat + grip bias + ff share I_xx psi_dd.
     """
 
-    def __init__(self, role: str, par: dict, cfg: dict, tokens: list, geo: dict,
+    def __init__(self, role: str, par: dict, cfg: TwinHhi, tokens: list, geo: dict,
                  jitter: tuple, noise: list, shared: dict, mode: str):
         self.role = role
         self.subject = role == "S"
@@ -43,25 +47,25 @@ class _Agent:
         self.m = geo["mass"]
         self.Ixx = geo["Ixx"]
         self.g0 = geo["g"]
-        self.Fmax = float(cfg["agents"]["max_force_n"])
-        self.Tmax = float(cfg["agents"]["max_wrist_torque_nm"])
+        self.Fmax = float(cfg.agents.max_force_n)
+        self.Tmax = float(cfg.agents.max_wrist_torque_nm)
         self.noise = noise
-        pr = cfg["primitives"]
+        pr = cfg.primitives
         self.pr = pr
-        self.task = cfg["task"]
+        self.task = cfg.task
         # self-chosen amplitudes (no marked end point) scale with the dyad; the red/black
         # targets are marked on the table and stay where they are
         amp = float(shared["amplitude_factor"])
-        self.h_lift = float(self.task["lift_height_m"]) * amp
-        self.rot = math.radians(float(self.task["rotation_deg"])) * amp
+        self.h_lift = float(self.task.lift_height_m) * amp
+        self.rot = math.radians(float(self.task.rotation_deg)) * amp
         self.targets = geo["targets"]
         self.mode = mode
-        self.comp_frac = float(cfg["conflict"]["compromise_fraction"])
-        self.decay_tau = float(cfg["conflict"]["hold_decay_time_s"])
-        ag = cfg["agents"]
-        self.settle_dwell = float(ag["settle_dwell_s"])
-        self.vq = float(ag["quiet_speed_m_s"])
-        self.wq = float(ag["quiet_rate_rad_s"])
+        self.comp_frac = float(cfg.conflict.compromise_fraction)
+        self.decay_tau = float(cfg.conflict.hold_decay_time_s)
+        ag = cfg.agents
+        self.settle_dwell = float(ag.settle_dwell_s)
+        self.vq = float(ag.quiet_speed_m_s)
+        self.wq = float(ag.quiet_rate_rad_s)
         self.vq2 = self.vq ** 2
         self.wq2 = self.wq ** 2
         self.rts, self.speeds = jitter  # draws.agent_jitter (same draws, same order)
@@ -71,30 +75,30 @@ class _Agent:
         beeps = geo["beeps"]
         self.t_grasp = beeps[0] + self.rts[-1]
         self.t_go = beeps[1] + self.rts[-2]
-        sub = ag["subject"]  # follower dynamics: also used by a holder that gives in
-        self.follow_k = float(sub["follow_stiffness_factor"])
-        self.follow_tau = float(sub["follow_time_constant_s"])
-        self.follow_tau_rot = float(sub["follow_rot_time_constant_s"])
-        self.follow_tau_v = float(sub["follow_velocity_time_constant_s"])
+        sub = ag.subject  # follower dynamics: also used by a holder that gives in
+        self.follow_k = float(sub.follow_stiffness_factor)
+        self.follow_tau = float(sub.follow_time_constant_s)
+        self.follow_tau_rot = float(sub.follow_rot_time_constant_s)
+        self.follow_tau_v = float(sub.follow_velocity_time_constant_s)
         if self.subject:
             self.yield_time = par["yield_time_s"]
             self.post_dwell = par["post_yield_dwell_s"]
-            self.e_yield_m = float(sub["yield_error_m"])
-            self.e_yield_rad = float(sub["yield_error_rad"])
-        ex = ag["hold"]  # hold rule ('-'), used by whoever holds (in Table 2.1: E)
-        self.min_hold = float(ex["min_hold_s"])
-        self.pq_F = float(ex["partner_quiet_force_n"])
-        self.pq_T = float(ex["partner_quiet_torque_nm"])
-        self.pq_dwell = float(ex["partner_quiet_dwell_s"])
-        self.pa_F = float(ex["partner_active_force_n"])
-        self.pa_T = float(ex["partner_active_torque_nm"])
-        self.pa_time = float(ex["partner_active_time_s"])
+            self.e_yield_m = float(sub.yield_error_m)
+            self.e_yield_rad = float(sub.yield_error_rad)
+        ex = ag.hold  # hold rule ('-'), used by whoever holds (in Table 2.1: E)
+        self.min_hold = float(ex.min_hold_s)
+        self.pq_F = float(ex.partner_quiet_force_n)
+        self.pq_T = float(ex.partner_quiet_torque_nm)
+        self.pq_dwell = float(ex.partner_quiet_dwell_s)
+        self.pa_F = float(ex.partner_active_force_n)
+        self.pa_T = float(ex.partner_active_torque_nm)
+        self.pa_time = float(ex.partner_active_time_s)
         if not self.subject:  # a holder that gave in resumes its script once the object
             self.post_dwell = self.settle_dwell  # rests, as after one of its own primitives
-        self.gfree = {"T": float(pr["gate_free_m"]), "R": float(pr["gate_free_rad"])}
-        self.gstall = {"T": float(pr["gate_stall_m"]), "R": float(pr["gate_stall_rad"])}
-        self.gmax = float(pr["gate_max"])
-        self.skip = float(pr["skip_distance_m"])
+        self.gfree = {"T": float(pr.gate_free_m), "R": float(pr.gate_free_rad)}
+        self.gstall = {"T": float(pr.gate_stall_m), "R": float(pr.gate_stall_rad)}
+        self.gmax = float(pr.gate_max)
+        self.skip = float(pr.skip_distance_m)
         # state
         self.state = "pre"
         self.kf = 0.0  # impedance gain factor (grasp ramp, compliance while following)
@@ -133,11 +137,11 @@ class _Agent:
         pr = self.pr
         sp = self.speeds[min(self.n_started, len(self.speeds) - 3)]
         if kind == "T":
-            base = pr["translation_base_s"] + amp / pr["translation_speed_m_s"]
+            base = pr.translation_base_s + amp / pr.translation_speed_m_s
         elif kind == "R":
-            base = pr["rotation_base_s"] + amp / pr["rotation_speed_rad_s"]
+            base = pr.rotation_base_s + amp / pr.rotation_speed_rad_s
         else:
-            base = pr["vertical_base_s"] + amp / pr["vertical_speed_m_s"]
+            base = pr.vertical_base_s + amp / pr.vertical_speed_m_s
         return float(base) / sp
 
     def _goal(self, spec: tuple, obs: tuple) -> tuple[float, float, float, float]:
@@ -147,13 +151,13 @@ class _Agent:
         if kind == "U":
             return self.h_lift, py, pz, psi
         if kind == "D":
-            return -float(self.task["put_down_depth_m"]), py, pz, psi
+            return -float(self.task.put_down_depth_m), py, pz, psi
         if kind == "R":
             return self.h_lift, py, pz, psi + sign * self.rot
         if mode == "world":
             ty, tz = self.targets[key]
             return self.h_lift, ty, tz, psi
-        d = float(self.task[key]) * sign
+        d = float(getattr(self.task, key)) * sign
         c, s = math.cos(psi), math.sin(psi)
         # object y axis in world = (0, c, s), z axis = (0, -s, c) for the (near-)level object
         if axis == 1:
@@ -250,8 +254,8 @@ class _Agent:
             if n == 0.0:
                 return
             uy, uz = dy / n, dz / n
-            gy = r[1] + uy * float(self.task["d_red_m"])
-            gz = r[2] + uz * float(self.task["d_red_m"])
+            gy = r[1] + uy * float(self.task.d_red_m)
+            gz = r[2] + uz * float(self.task.d_red_m)
             best = math.cos(math.radians(30.0))  # a marked target within 30 deg of the push
             for ty, tz in self.targets.values():
                 d = math.hypot(ty - r[1], tz - r[2])
@@ -369,7 +373,7 @@ class _Agent:
             self.vref = [dpv[0] * v, dpv[1] * v, dpv[2] * v, dpv[3] * v]
             self.aref = [dpv[0] * a, dpv[1] * a, dpv[2] * a, dpv[3] * a]
             if kind == "U":
-                x = (t - self.t_mark) / float(self.pr["weight_ramp_s"])
+                x = (t - self.t_mark) / float(self.pr.weight_ramp_s)
                 self.wf = mj_scalar(x)[0]
             if self.s >= 1.0:
                 self.vref = [0.0, 0.0, 0.0, 0.0]
@@ -435,19 +439,19 @@ class _Agent:
                         r[2] + w[2] * dt + a * (obs[2] - r[2]),
                         r[3] + w[3] * dt + b * (obs[3] - r[3])]
             if obs[6]:  # the partner put the object down: let the table take the weight
-                self.wf = max(0.0, self.wf - dt / float(self.task["release_s"]))
+                self.wf = max(0.0, self.wf - dt / float(self.task.release_s))
             self.timer = self.timer + dt if obs[4] else 0.0
             if self.timer >= self.post_dwell:
                 self.kf = 1.0
                 self.wf = 1.0 if not obs[6] else self.wf
                 self._plan_next(t, obs)
         elif st == "release":
-            x = (t - self.t_mark) / float(self.task["release_s"])
+            x = (t - self.t_mark) / float(self.task.release_s)
             r = mj_scalar(x)[0]
             self.wf = 1.0 - r
             self.grip = 1.0 - r
             # stop pressing on the table while letting go: reference back to resting height
-            self.ref[0] = -float(self.task["put_down_depth_m"]) * (1.0 - r)
+            self.ref[0] = -float(self.task.put_down_depth_m) * (1.0 - r)
             if x >= 1.0:
                 self._finish(t)
         elif st == "pre":
@@ -456,7 +460,7 @@ class _Agent:
                 self.t_mark = t
                 self.ref = [obs[0], obs[1], obs[2], obs[3]]
         elif st == "grasp":
-            self.kf = mj_scalar((t - self.t_mark) / float(self.pr["grip_ramp_s"]))[0]
+            self.kf = mj_scalar((t - self.t_mark) / float(self.pr.grip_ramp_s))[0]
             self.kfr = self.kf
             self.grip = self.kf
             if t >= self.t_go:
@@ -564,16 +568,16 @@ def run_reference(setup) -> tuple:
     g0 = geo["g"]
     Ixx, Iyy, Izz = geo["I"]
     hx, hy, hz = (0.5 * v for v in geo["size"])
-    k_c = float(cfg["table"]["stiffness_n_per_m"])
-    c_c = float(cfg["table"]["damping_ns_per_m"])
-    c_t = float(cfg["table"]["tangential_damping_ns_per_m"])
-    mu = float(cfg["table"]["friction_coefficient"])
+    k_c = float(cfg.table.stiffness_n_per_m)
+    c_c = float(cfg.table.damping_ns_per_m)
+    c_t = float(cfg.table.tangential_damping_ns_per_m)
+    mu = float(cfg.table.friction_coefficient)
     x_table = -hx + m * g0 / (4.0 * k_c)  # resting COM exactly at the world origin
     corners = [(-hx, sy * hy, sz * hz) for sy in (-1, 1) for sz in (-1, 1)]
-    lifted_h = 0.5 * float(cfg["task"]["lift_height_m"])
+    lifted_h = 0.5 * float(cfg.task.lift_height_m)
     vq2 = ag_E.vq2
     wq2 = ag_E.wq2
-    a_q = dt / float(cfg["agents"]["quiet_filter_s"])
+    a_q = dt / float(cfg.agents.quiet_filter_s)
     v2_lp = w2_lp = 0.0
 
     px = py = pz = 0.0
@@ -585,7 +589,7 @@ def run_reference(setup) -> tuple:
     down = False
     log: list = []
     intents: list = []
-    dec = max(1, int(round(float(cfg["truth"]["decimation_s"]) * fs)))
+    dec = max(1, int(round(float(cfg.truth.decimation_s) * fs)))
     t_end = None
     n_out = n_cap
     i = 0

@@ -70,12 +70,15 @@ def _twin_agreement(internal_force: bool) -> pd.DataFrame:
     dyad that is not one of the default subjects; ground truth from the agents' intentions.
     Conflicts resolved as instructed (Sec. 2.1.4: the subject yields); ``internal_force``
     False removes the dyad's squeeze (this dyad: +6.4 N along the grasp axis z)."""
-    cfg = hhi.load_config(ROOT / "config" / "sections" / "twin_hhi.yaml")
+    from hapsal.config import typed
+
+    cfg = hhi.load_config(ROOT / "config" / "sections" / "twin_hhi.yaml").as_dict()
     cfg["conflict"]["resolution_probabilities"] = {"subject_yields": 1.0, "compromise": 0.0,
                                                    "hold_weakens": 0.0}
     if not internal_force:
         cfg["internal_force"]["dyad_mean_N"]["sd"] = 0.0
         cfg["internal_force"]["within_trial_sd_N"] = 0.0
+    cfg = typed("twin_hhi", cfg, "test")
     seg_cfg = CFG
     sims = hhi.simulate_subject(cfg, "X01", 4242, [("T01", "Sc4"), ("T02", "Sc1"),
                                                      ("T03", "Sc3"), ("T04", "Sc6")])

@@ -2,15 +2,21 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import pytest
 from twin_data import twin_hhi_config
 
 from hapsal.twin import hhi
 
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
+
 
 @pytest.fixture(scope="module")
-def cfg() -> dict:
-    """The shipped pHHI twin config (one copy per test module: tests may edit it)."""
+def cfg() -> TwinHhi:
+    """The shipped pHHI twin config as its typed model (read-only: tests derive edited
+    copies with twin_data.edited)."""
     return twin_hhi_config()
 
 

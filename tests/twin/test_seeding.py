@@ -31,8 +31,7 @@ def test_both_twins_seed_trials_through_one_seedsequence_scheme():
 # The pHHI twin's subjects: each trial from its own seed (Chapter 2, Sections 2.1.1-2.1.5).
 
 def test_simulate_subject_uses_trial_seeds(cfg):
-    c = with_scenario(cfg, ["U", "D"], ["U", "D"])
-    c["settle_after_end_s"] = 0.5
+    c = with_scenario(cfg, ["U", "D"], ["U", "D"], settle_after_end_s=0.5)
     trials = hhi.simulate_subject(c, "s02", 5, [("t01", "Test"), ("t02", "Test")])
     assert [t.meta["trial"] for t in trials] == ["t01", "t02"]
     assert [t.meta["seed"] for t in trials] == [hhi.trial_seed(5, 0), hhi.trial_seed(5, 1)]

@@ -23,7 +23,7 @@ def test_cli_rejects_an_invalid_section_before_simulating(cfg, tmp_path, capsys)
     from hapsal.cli import main
     from hapsal.twin.variants import variant_config
 
-    bad = variant_config(cfg, {"agents.subject.follow_stiffness_factor": 1.5})
+    bad = variant_config(cfg.as_dict(), {"agents.subject.follow_stiffness_factor": 1.5})
     with pytest.raises(SystemExit) as ex:
         main(["simulate-hhi", "--params-json", json.dumps(bad), "--subject", "s",
               "--seed", "1", "--trials", "T01:Sc1", "--out-dir", str(tmp_path / "out")])

@@ -88,11 +88,13 @@ def _with_rows(work: Path, *rows: str):
 
 def make_foreign_subject(folder: Path, config: dict) -> None:
     """R01 as the other lab exported it: CSV, own names, N*mm, mm, quaternion, 120 Hz."""
+    from hapsal.config import typed
+
     twin = copy.deepcopy(config["twin_hhi"])
     twin.update(sample_rate_hz=120, physics_substeps=9)
     folder.mkdir(parents=True)
     column_map = {}
-    for sim in simulate_subject(twin, "R01", 1101, PLAN):
+    for sim in simulate_subject(typed("twin_hhi", twin), "R01", 1101, PLAN):
         d = sim.data
         out = pd.DataFrame()
         for k, tag in NAMES.items():

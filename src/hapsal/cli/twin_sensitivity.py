@@ -13,13 +13,25 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hapsal.cli import CliError
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinSensitivity
 
 OUT_TABLES = ("claims", "accuracy", "parameter_sensitivity", "variants")
 #: A variant's segmentation agreement table (the workflow's rule writes it in the variant's
 #: folder): its kappa is the ``segmentation_kappa`` column of the variants table.
 AGREEMENT = "segmentation_agreement_hhi.csv"
+
+
+def _sensitivity(args: argparse.Namespace) -> TwinSensitivity:
+    """The ``twin_sensitivity`` section of ``--params-json`` as its typed model (the
+    Snakefile validated and coerced it, :func:`hapsal.twin.variants.coerce_section`)."""
+    from hapsal.config import typed
+
+    return typed("twin_sensitivity", json.loads(args.params_json), "--params-json")
 
 
 def _read_design(path: str | Path):
@@ -33,12 +45,12 @@ def _design(args: argparse.Namespace) -> None:
     from hapsal.io.atomic import write_csv, write_parquet
     from hapsal.twin.variants import check_parameters, draw_variants
 
-    sens = json.loads(args.params_json)
+    sens = _sensitivity(args)
     # The boundary: the given twin_hhi once, then each range end's derived section.
     twin = validate_section("twin_hhi", json.loads(args.twin_json), what="--twin-json")
-    check_parameters(twin, sens["parameters"],
+    check_parameters(twin, sens.parameters,
                      lambda derived: validate_section("twin_hhi", derived, "variant"))
-    table = draw_variants(sens["parameters"], sens["m"], sens["seed"], sens["method"])
+    table = draw_variants(sens.parameters, sens.m, sens.seed, sens.method)
     write_csv(table, args.out)
     write_parquet(table, Path(args.out).with_suffix(".parquet"))
 
@@ -55,8 +67,8 @@ def _variant(args: argparse.Namespace) -> None:
     if len(args.feature_sets) != len(args.set_dirs):
         raise CliError(f"--feature-sets has {len(args.feature_sets)} names but --set-dirs "
                        f"{len(args.set_dirs)} folders. Fix: give one run folder per set.")
-    sens = json.loads(args.params_json)
-    names = [k for k, _, _ in parameter_ranges(sens["parameters"])]
+    sens = _sensitivity(args)
+    names = [k for k, _, _ in parameter_ranges(sens.parameters)]
     values = variant_values(_read_design(args.design), args.variant, names)
     twin = variant_config(json.loads(args.twin_json), values)
     n = len(args.set_dirs)
@@ -89,8 +101,8 @@ def _summary(args: argparse.Namespace) -> None:
     from hapsal.report.twin_sensitivity import summary_markdown
     from hapsal.twin.variants import SOBOL_MIN_BASE, parameter_ranges
 
-    sens = json.loads(args.params_json)
-    names = [k for k, _, _ in parameter_ranges(sens["parameters"])]
+    sens = _sensitivity(args)
+    names = [k for k, _, _ in parameter_ranges(sens.parameters)]
     design = _read_design(args.design)
     read = {"dtype": {"variant": str}}
     acc = pd.concat([pd.read_csv(Path(d) / "accuracy.csv", **read) for d in args.variant_dirs],
@@ -103,7 +115,7 @@ def _summary(args: argparse.Namespace) -> None:
         variant = str(pd.read_csv(Path(d) / "accuracy.csv", **read)["variant"].iloc[0])
         kappa[variant] = cs.segmentation_kappa(pd.read_csv(Path(d) / AGREEMENT))
     spread = cs.accuracy_spread(acc)
-    sobol, note = cs.sobol_first_order(design, acc, names, SOBOL_MIN_BASE, sens["seed"])
+    sobol, note = cs.sobol_first_order(design, acc, names, SOBOL_MIN_BASE, sens.seed)
     tables = {
         "claims": cs.claim_fractions(claims),
         "accuracy": spread,
@@ -117,11 +129,12 @@ def _summary(args: argparse.Namespace) -> None:
     for name, df in tables.items():
         write_csv(df, out / f"{name}.csv")
         write_parquet(df, out / f"{name}.parquet")
-        write_provenance(out / f"{name}.csv", inputs, sens, "twin_sensitivity_summary")
+        write_provenance(out / f"{name}.csv", inputs, sens.as_dict(),
+                         "twin_sensitivity_summary")
     figure_twin_sensitivity(tables["variants"], names, list(pd.unique(acc["run"])),
                             out / "fig_twin_sensitivity")
     text = summary_markdown(tables["claims"], spread, tables["parameter_sensitivity"],
-                               sens["parameters"], sens["method"], sens["seed"], note, kappa)
+                               sens.parameters, sens.method, sens.seed, note, kappa)
     atomic_write(out / "summary.md", lambda tmp: tmp.write_text(text))
 
 

@@ -218,7 +218,11 @@ def _kind(dotted: str, old: Any) -> str:
 
 
 def variant_config(twin_cfg: Mapping, values: Mapping[str, float]) -> dict:
-    """A deep copy of the ``twin_hhi`` section with every ``values`` key set (pure)."""
+    """A deep copy of the ``twin_hhi`` section with every ``values`` key set (pure).
+
+    Derived on the section's mapping (a rule's JSON, or a typed section's ``as_dict()``),
+    since the result is written out (the variant's twin_hhi.json) and passed on as a rule's
+    ``--params-json``; the twin types it where it simulates (:func:`hapsal.config.typed`)."""
     out = copy.deepcopy(dict(twin_cfg))
     for dotted, v in values.items():
         set_parameter(out, dotted, v)

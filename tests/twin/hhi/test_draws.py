@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from hapsal.config import load_workflow_config
+from hapsal.config import load_workflow_config, typed
+from hapsal.config_models import ResolutionProbabilities, build
 from hapsal.twin import hhi
 from hapsal.twin import variants as ts
 from hapsal.twin.hhi.draws import ar1_filter
@@ -51,17 +52,21 @@ def test_internal_force_series_is_slow_ou():
     assert r == pytest.approx(np.exp(-1.0), abs=0.03)
 
 
+def _probabilities(**p: float) -> ResolutionProbabilities:
+    return build(ResolutionProbabilities, p, "twin_hhi.conflict.resolution_probabilities")
+
+
 def test_conflict_mode_draws_follow_probabilities():
     probs = {"subject_yields": 0.6, "compromise": 0.1, "hold_weakens": 0.3}
     rng = np.random.default_rng(5)
-    draws = [hhi.draw_conflict_mode(rng, probs) for _ in range(20_000)]
+    draws = [hhi.draw_conflict_mode(rng, _probabilities(**probs)) for _ in range(20_000)]
     for mode, p in probs.items():
         assert draws.count(mode) / len(draws) == pytest.approx(p, abs=0.015)
-    one = {"subject_yields": 0.0, "compromise": 1.0, "hold_weakens": 0.0}
+    one = _probabilities(subject_yields=0.0, compromise=1.0, hold_weakens=0.0)
     assert {hhi.draw_conflict_mode(rng, one) for _ in range(50)} == {"compromise"}
     with pytest.raises(ValueError, match="sum to 1"):
-        hhi.draw_conflict_mode(rng, {"subject_yields": 0.5, "compromise": 0.2,
-                                     "hold_weakens": 0.2})
+        hhi.draw_conflict_mode(rng, _probabilities(subject_yields=0.5, compromise=0.2,
+                                                   hold_weakens=0.2))
 
 
 def test_dyad_draws_pure_and_seed_dependent(cfg):
@@ -69,9 +74,9 @@ def test_dyad_draws_pure_and_seed_dependent(cfg):
     assert a == b
     assert a["subject"]["stiffness_n_per_m"] != c["subject"]["stiffness_n_per_m"]
     assert a["subject"]["yield_time_s"] != c["subject"]["yield_time_s"]
-    spec = cfg["dyad"]["subject"]["reaction_time_s"]
+    spec = cfg.dyad.subject.reaction_time_s
     for d in (a, c):
-        assert spec["min"] <= d["subject"]["reaction_time_s"] <= spec["max"]
+        assert spec.min <= d["subject"]["reaction_time_s"] <= spec.max
         assert len(d["experimenter"]["grip_torque_nm"]) == 3
     assert hhi.trial_seed(7, 0) != hhi.trial_seed(7, 1) and hhi.trial_seed(7, 3) == \
         hhi.trial_seed(7, 3)
@@ -81,18 +86,18 @@ def test_between_dyad_factors_have_configured_cv(cfg):
     shared = [hhi.draw_dyad(cfg, s)["shared"] for s in range(1500)]
     for key, cv_key in (("amplitude_factor", "amplitude_cv"), ("speed_factor", "speed_cv")):
         v = np.array([d[key] for d in shared])
-        cv = cfg["dyad"][cv_key]
+        cv = getattr(cfg.dyad, cv_key)
         assert v.mean() == pytest.approx(1.0, abs=0.01)
         assert v.std() == pytest.approx(cv, rel=0.08)  # clipping at 2.5 sd removes ~2%
         assert v.min() >= 1 - 2.5 * cv and v.max() <= 1 + 2.5 * cv
     f = np.array([d["internal_force_N"] for d in shared])
-    spec = cfg["internal_force"]["dyad_mean_N"]
-    assert spec["min"] <= f.min() and f.max() <= spec["max"]
+    spec = cfg.internal_force.dyad_mean_N
+    assert spec.min <= f.min() and f.max() <= spec.max
     # the new traits use their own stream: the partner draws are those of before issue 13
     # (the first draw of default_rng(seed) is still the experimenter's stiffness)
-    spec = cfg["dyad"]["experimenter"]["stiffness_n_per_m"]
+    spec = cfg.dyad.experimenter.stiffness_n_per_m
     z = np.random.default_rng(7).standard_normal()
-    expected = float(np.clip(spec["mean"] + spec["sd"] * z, spec["min"], spec["max"]))
+    expected = float(np.clip(spec.mean + spec.sd * z, spec.min, spec.max))
     assert hhi.draw_dyad(cfg, 7)["experimenter"]["stiffness_n_per_m"] == expected
     assert {d["conflict_mode"] for d in shared} == {None}  # default: drawn per trial
 
@@ -109,6 +114,8 @@ def test_variant_moves_every_dyads_drawn_value_alike() -> None:
     twin = load_workflow_config()["twin_hhi"]
     mean = twin["dyad"]["subject"]["yield_time_s"]["mean"]
     moved = ts.variant_config(twin, {"dyad.subject.yield_time_s": mean + 0.3})
+    # the variant is derived on the section's mapping and typed where the twin draws
+    twin, moved = typed("twin_hhi", twin), typed("twin_hhi", moved, "variant")
     for seed in (1001, 1002, 1003):
         a = draw_dyad(twin, seed)["subject"]["yield_time_s"]
         b = draw_dyad(moved, seed)["subject"]["yield_time_s"]

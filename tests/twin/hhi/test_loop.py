@@ -3,13 +3,12 @@
 
 from __future__ import annotations
 
-import copy
 import io
 
 import numpy as np
 import pytest
 import twin_hhi_reference as reference
-from twin_data import with_mode
+from twin_data import edited, with_mode
 
 from hapsal.twin import hhi
 from hapsal.twin.hhi import loop
@@ -77,11 +76,7 @@ def test_loop_result_counts_are_plain_ints_for_the_sidecar(cfg):
 
 def test_compiled_loop_reproduces_the_reference_with_substeps_and_at_the_duration_cap(cfg):
     """Two physics steps per sample, and a trial cut by max_duration_s ('cap')."""
-    from hapsal.config import validate_section
-
-    c = copy.deepcopy(cfg)
-    c["physics_substeps"], c["max_duration_s"] = 2, 12.0
-    c = validate_section("twin_hhi", c, what="test")
+    c = edited(cfg, physics_substeps=2, max_duration_s=12.0)
     dyad = hhi.draw_dyad(c, 4)
     comp = loop.run_compiled(loop.prepare(c, dyad, "Sc2", 9))
     L, intents, n_out, ended, _, _ = reference.run_reference(loop.prepare(c, dyad, "Sc2", 9))

@@ -18,10 +18,10 @@ from hapsal.twin import hhi
 ROOT = Path(__file__).resolve().parents[3]
 
 
-def _one_line_error(cfg: dict, key: str, edit) -> str:
-    """The validator's error for ``cfg`` changed by ``edit``: one line naming ``key``
-    (``twin_hhi.<key>``) with a fix."""
-    bad = copy.deepcopy(cfg)
+def _one_line_error(cfg, key: str, edit) -> str:
+    """The validator's error for ``cfg`` (the typed section; its mapping) changed by
+    ``edit``: one line naming ``key`` (``twin_hhi.<key>``) with a fix."""
+    bad = copy.deepcopy(cfg.as_dict())
     edit(bad)
     with pytest.raises(ConfigError) as err:
         validate_section("twin_hhi", bad, what="twin_hhi section")
@@ -40,8 +40,8 @@ def test_expected_behaviours_table_2_1():
 
 def test_config_matches_schema(cfg):
     schema = yaml.safe_load(open(ROOT / "workflow/schemas/sections/twin_hhi.schema.yaml"))
-    jsonschema.validate({"twin_hhi": cfg}, schema)
-    bad = copy.deepcopy(cfg)
+    jsonschema.validate({"twin_hhi": cfg.as_dict()}, schema)
+    bad = copy.deepcopy(cfg.as_dict())
     bad["sample_rate_hz"] = -5
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate({"twin_hhi": bad}, schema)

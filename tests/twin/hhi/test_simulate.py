@@ -8,9 +8,9 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from twin_data import with_mode, with_scenario
+from twin_data import edited, with_mode, with_scenario
 
-from hapsal.config import ConfigError, validate_section
+from hapsal.config import ConfigError, typed, validate_section
 from hapsal.torque.summation import torque_table
 from hapsal.twin import hhi
 
@@ -50,12 +50,14 @@ def test_sidecar_expected_behaviours_come_from_table_2_1_not_the_config(cfg, dya
     """The twin reads Table 2.1 from hapsal.protocol only: a config whose scenarios carry
     no (or a wrong) ``expected`` column gives the same sidecar; a scenario of one's own
     anticipates nothing."""
-    c = with_scenario(cfg, ["U", "D"], ["U", "D"])
-    c["settle_after_end_s"] = 0.2
-    for spec in c["scenarios"].values():
-        spec.pop("expected", None)
-    c["scenarios"]["Sc4"] = {"experimenter": ["U", "D"]}  # short script, Table 2.1 name
-    c["scenarios"]["Sc4"]["expected"] = ["HT"]  # a wrong column is ignored
+    def edit(c: dict) -> None:
+        for spec in c["scenarios"].values():
+            spec.pop("expected", None)
+        c["scenarios"]["Sc4"] = {"experimenter": ["U", "D"]}  # short script, Table 2.1 name
+        c["scenarios"]["Sc4"]["expected"] = ["HT"]  # a wrong column is ignored
+
+    c = edited(with_scenario(cfg, ["U", "D"], ["U", "D"], settle_after_end_s=0.2), edit)
+    assert c.scenarios["Sc4"].experimenter == ["U", "D"]
     assert hhi.simulate_trial(c, dyad, "Sc4", "t", "s", 1).meta["twin"][
         "expected_behaviours"] == ["CR", "HT", "CT"]
     assert hhi.simulate_trial(c, dyad, "Test", "t", "s", 1).meta["twin"][
@@ -73,12 +75,12 @@ def test_static_hold_mid_air_carries_the_weight(cfg, dyad):
     assert np.all(pos.std(axis=0) < 0.003)  # camera noise is 1 mm
     speed = np.polyfit(t[win] - t[win][0], pos, 1)[0]  # drift velocity per axis
     assert np.all(np.abs(speed) < 0.005)
-    assert pos[:, 0].mean() == pytest.approx(cfg["task"]["lift_height_m"], abs=0.02)
+    assert pos[:, 0].mean() == pytest.approx(cfg.task.lift_height_m, abs=0.02)
     F_E, tau_E = _object_frame(tr, "E")
     F_S, tau_S = _object_frame(tr, "S")
-    o = cfg["object"]
-    m_tool = o["handle_mass_kg"] + o["sensor_outboard_fraction"] * o["sensor_mass_kg"]
-    m_total = o["body_mass_kg"] + 2 * (o["handle_mass_kg"] + o["sensor_mass_kg"])
+    o = cfg.object
+    m_tool = o.handle_mass_kg + o.sensor_outboard_fraction * o.sensor_mass_kg
+    m_total = o.body_mass_kg + 2 * (o.handle_mass_kg + o.sensor_mass_kg)
     Fx_sum = (F_E[win, 0] + F_S[win, 0]).mean()
     assert Fx_sum == pytest.approx((m_total - 2 * m_tool) * G, abs=0.4)
     # lifting torques about y cancel (Section 2.2: tau_SUM_y ~ 0), each is large
@@ -142,7 +144,7 @@ def test_table_layout_and_truth_within_trial(cfg, sc5):
     tr = sc5.truth
     assert set(tr["behaviour"]) <= {"HT", "CT", "HR", "CR"}
     assert (tr["t_start"] >= 0).all() and (tr["t_end"] <= d["time"].iloc[-1] + 1e-3).all()
-    assert (tr["t_end"] - tr["t_start"] >= cfg["truth"]["min_segment_s"]).all()
+    assert (tr["t_end"] - tr["t_start"] >= cfg.truth.min_segment_s).all()
     assert (tr["t_start"] >= sc5.meta["beeps_s"][1]).all()  # nothing before the start beep
 
 
@@ -173,7 +175,7 @@ def test_bad_inputs_raise_value_error(cfg, dyad, tmp_path):
 
     with pytest.raises(ValueError, match="Sc7"):
         hhi.simulate_trial(cfg, dyad, "Sc7", "t", "s", 1)
-    bad = copy.deepcopy(cfg)
+    bad = copy.deepcopy(cfg.as_dict())
     del bad["table"]["stiffness_n_per_m"]
     # a hand call's boundary, the file reader, gives the schema's one-line error
     path = tmp_path / "twin_hhi.yaml"
@@ -192,7 +194,7 @@ def test_simulate_subject_does_not_validate_its_section_again(cfg, monkeypatch):
         raise AssertionError("simulate_subject ran the schema again")
 
     monkeypatch.setattr(hapsal.config, "_check", no_schema)
-    short = {**cfg, "max_duration_s": 1.0}
+    short = edited(cfg, max_duration_s=1.0)
     (sim,) = hhi.simulate_subject(short, "s", 3, [("T01", "Sc1")])
     # samples t = 0, 1 ms, ..., 1 s: the 1 s cap at 1 kHz, both ends included
     assert sim.meta["trial"] == "T01" and len(sim.data) == 1001
@@ -220,20 +222,20 @@ def test_simulate_subject_does_not_validate_its_section_again(cfg, monkeypatch):
          "subject_yields": 0.5, "compromise": 0.2, "hold_weakens": 0.2})),
 ])
 def test_cross_field_rules_stay_in_the_twin(cfg, dyad, match, edit):
-    bad = copy.deepcopy(cfg)
+    bad = copy.deepcopy(cfg.as_dict())
     edit(bad)
     validate_section("twin_hhi", bad)  # the schema accepts it ...
     bad["max_duration_s"] = 1.0  # (fail fast if it did not raise)
     with pytest.raises(ValueError, match=match) as err:  # ... the twin does not
-        hhi.simulate_subject(bad, "s", 3, [("t", "Sc1")])
+        hhi.simulate_subject(typed("twin_hhi", bad, "test"), "s", 3, [("t", "Sc1")])
     assert "\n" not in str(err.value)
 
 
 def test_internal_force_opposes_without_net_motion(cfg, dyad):
     """A squeeze of f = 8 N (constant) during a static hold: each partner's force along the
     grasp axis z changes by -+f, their sum by nothing, and the object does not move."""
-    c = with_scenario(cfg, ["U", "-", "D"], ["U", "-", "D"])
-    c["internal_force"]["within_trial_sd_N"] = 0.0
+    c = edited(with_scenario(cfg, ["U", "-", "D"], ["U", "-", "D"]),
+               lambda d: d["internal_force"].update(within_trial_sd_N=0.0))
     f = 8.0
     free = hhi.simulate_trial(c, _shared(dyad, internal_force_N=0.0), "Test", "t", "s", 3)
     sq = hhi.simulate_trial(c, _shared(dyad, internal_force_N=f), "Test", "t", "s", 3)
@@ -264,7 +266,7 @@ def test_compromise_rotation_ends_at_intermediate_yaw(cfg, dyad):
     c = with_scenario(cfg, ["U", "-", "D"], ["U", "R_x+", "D"], mode="compromise")
     tr = hhi.simulate_trial(c, _shared(dyad, amplitude_factor=1.0), "Test", "t", "s", 4)
     yaw = np.degrees(tr.data["rot_x"].to_numpy())
-    target = cfg["task"]["rotation_deg"]
+    target = cfg.task.rotation_deg
     assert 0.2 * target < yaw[-1] < 0.8 * target
     assert tr.meta["twin"]["subject_yields"] == 0
     assert tr.meta["twin"]["experimenter_gives_in"] == 0
@@ -275,7 +277,7 @@ def test_compromise_translation_ends_between_targets(cfg, dyad):
     c = with_scenario(cfg, ["U", "-", "D"], ["U", "T_y+@red", "D"], mode="compromise")
     tr = hhi.simulate_trial(c, dyad, "Test", "t", "s", 4)
     y = tr.data["pos_y"].to_numpy()
-    d_red = cfg["task"]["d_red_m"]  # E holds at y = 0, S's red target is at y = d_red
+    d_red = cfg.task.d_red_m  # E holds at y = 0, S's red target is at y = d_red
     assert 0.2 * d_red < y[-1] < 0.8 * d_red
     assert abs(tr.data["pos_z"].iloc[-1]) < 0.05
     assert tr.meta["twin"]["subject_yields"] == 0
@@ -289,7 +291,7 @@ def test_weakening_hold_ends_with_experimenter_displaced(cfg, dyad):
     yz = tr.data[["pos_y", "pos_z"]].to_numpy()
     assert np.linalg.norm(yz[-1] - red) < 0.06
     # the experimenter's grip went with the object: displaced by ~d_red from its hold pose
-    assert np.linalg.norm(yz[-1]) > 0.8 * cfg["task"]["d_red_m"]
+    assert np.linalg.norm(yz[-1]) > 0.8 * cfg.task.d_red_m
     assert tr.meta["twin"]["experimenter_gives_in"] == 1
     assert tr.meta["twin"]["subject_yields"] == 0
     # same dyad and seed, subject_yields: the hold stands and the object stays near y = 0
@@ -317,7 +319,7 @@ def test_yaw_past_180_deg_is_tracked_continuously(cfg, dyad):
     tr = hhi.simulate_trial(c, _shared(dyad, amplitude_factor=1.0), "Test", "t", "s", 6)
     assert tr.meta["twin"]["ended"] == "script"
     yaw = np.unwrap(tr.data["rot_x"].to_numpy())
-    assert np.degrees(yaw[-1]) == pytest.approx(2 * cfg["task"]["rotation_deg"], abs=12.0)
+    assert np.degrees(yaw[-1]) == pytest.approx(2 * cfg.task.rotation_deg, abs=12.0)
     assert list(tr.truth["behaviour"]) == ["HR", "HR"]
 
 
@@ -328,7 +330,7 @@ def test_hold_ends_when_the_partner_lets_go(cfg, dyad):
     c = with_scenario(cfg, ["U", "-", "D"], ["U", "D"])
     tr = hhi.simulate_trial(c, dyad, "Test", "t", "s", 8)
     assert tr.meta["twin"]["ended"] == "script"
-    assert tr.meta["twin"]["duration_s"] < 0.5 * cfg["max_duration_s"]
+    assert tr.meta["twin"]["duration_s"] < 0.5 * cfg.max_duration_s
     assert tr.data["pos_x"].iloc[-1] == pytest.approx(0.0, abs=0.01)  # both sides down
 
 
@@ -341,11 +343,8 @@ def test_simulated_truth_conflicts_stay_where_the_object_does_not_move_considera
     from hapsal.twin.hhi.loop import prepare, run_compiled
     from hapsal.twin.hhi.simulate import finish_trial
 
-    c = copy.deepcopy(cfg)
-    c["conflict"]["resolution_probabilities"] = {m: float(m == "compromise")
-                                                 for m in hhi.CONFLICT_MODES}
-    c = validate_section("twin_hhi", c, what="test")
-    assert c["truth"]["conflict_requires_static"] is True
+    c = with_mode(cfg, "compromise")
+    assert c.truth.conflict_requires_static is True
     setup = prepare(c, hhi.draw_dyad(c, 1002), "Sc4", 11)
     res = run_compiled(setup)
     dec, fs = setup.dec, setup.fs
@@ -366,8 +365,21 @@ def test_simulated_truth_conflicts_stay_where_the_object_does_not_move_considera
         return out
 
     new = finish_trial(setup, res, "Sc4", "T01", "S99", 11).truth
-    old_cfg = copy.deepcopy(c)
-    old_cfg["truth"]["conflict_requires_static"] = False
+    old_cfg = edited(c, lambda d: d["truth"].update(conflict_requires_static=False))
     old = hhi._truth(old_cfg, res.intents, res.n_out / fs)
     assert excursions(new) and max(excursions(new)) <= 1.0
     assert max(excursions(old)) > 1.0
+
+
+def test_a_key_the_rule_did_not_pass_is_an_error_naming_it(cfg):
+    """The twin reads its section by attribute (issue 24): a key missing from the rule's
+    ``--params-json`` is a ConfigError naming it and the fix, not a silent default."""
+    from hapsal.config import params_section
+
+    passed = copy.deepcopy(cfg.as_dict())
+    del passed["agents"]["tremor_cutoff_hz"]
+    twin = params_section("twin_hhi", passed)  # what `hapsal simulate-hhi` receives
+    with pytest.raises(ConfigError, match=(
+            r"^--params-json: twin_hhi\.agents\.tremor_cutoff_hz: not passed by the rule\. "
+            r"Fix: add 'agents\.tremor_cutoff_hz' to the rule's stage_params\('twin_hhi'")):
+        hhi.simulate_subject(twin, "s", 3, [("T01", "Sc1")])

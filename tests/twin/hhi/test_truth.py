@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import pytest
+from twin_data import edited
 
 from hapsal.twin import hhi
 
@@ -40,11 +39,9 @@ def _conflict_intents(n: int, kind: int) -> tuple[np.ndarray, np.ndarray]:
     return t, intents
 
 
-def _static(cfg: dict, on: bool, after: str = "pause") -> dict:
-    out = copy.deepcopy(cfg)
-    out["truth"]["conflict_requires_static"] = on
-    out["truth"]["after_movement"] = after
-    return out
+def _static(cfg, on: bool, after: str = "pause"):
+    return edited(cfg, lambda c: c["truth"].update(conflict_requires_static=on,
+                                                   after_movement=after))
 
 
 @pytest.mark.parametrize("after", ["pause", "conflict"])
@@ -57,8 +54,8 @@ def test_conflict_ends_where_the_object_moves_considerably(cfg, after):
     pause) or CT from 3.01 to the end (conflict). The earlier reading keeps CT for 4 s."""
     t, intents = _conflict_intents(400, hhi._K_T)
     y = np.clip(np.arange(400) - 100, 0, 200) / 1000
-    assert cfg["truth"]["static_excursion_m"] == 0.08
-    assert cfg["agents"]["quiet_speed_m_s"] == 0.025
+    assert cfg.truth.static_excursion_m == 0.08
+    assert cfg.agents.quiet_speed_m_s == 0.025
     truth = hhi._truth(_static(cfg, True, after), intents, 4.0, _pose(400, y=y))
     rows = [[0.0, t[181], "CT"], [t[181], t[301], "HT"]]
     if after == "conflict":
@@ -83,7 +80,7 @@ def test_conflicting_rotation_ends_beyond_the_yaw_bound(cfg, after):
     first exceeds 0.31 rad at sample 113 (0.315 rad): CR [0, 1.13), then HR (0.5 rad/s >
     quiet_rate_rad_s 0.12) to the end of the turn, 1.5 rad at sample 350 (351: at rest),
     then a pause, or CR again while S still pushes against the hold."""
-    assert cfg["truth"]["static_excursion_rad"] == 0.31
+    assert cfg.truth.static_excursion_rad == 0.31
     t, intents = _conflict_intents(450, hhi._K_R)
     yaw = np.clip(np.arange(450) - 50, 0, 300) * 0.005
     truth = hhi._truth(_static(cfg, True, after), intents, 4.5, _pose(450, yaw=yaw))

@@ -38,14 +38,15 @@ force: equal and opposite partner forces along the grip-to-grip axis, a dyad-lev
 a slow Ornstein-Uhlenbeck fluctuation, so it moves nothing. Between dyads, self-chosen
 amplitudes (lift height, rotation angle) and movement speed scale by dyad factors.
 The trial ends ``settle_after_end_s`` after the experimenter's D (cap ``max_duration_s``).
-The twin's config reaches it as an argument: the ``twin_hhi`` section, validated once at
-the boundary (the CLI, or :func:`load_config` for a file the caller names) and not checked
-again inside. Modules: :mod:`.script` (scripts, tokens), :mod:`.draws`
-(dyads and trial draws), :mod:`.agent` (a partner as arrays), :mod:`.plan` and
-:mod:`.update` (intention state machine), :mod:`.impedance` (force law), :mod:`.body`
-(rigid body, table contact), :mod:`.loop` (the compiled 1 kHz loop), :mod:`.sensors`,
-:mod:`.truth`, :mod:`.simulate`; :mod:`.reference` keeps the pure-Python loop the compiled
-one is tested against; :mod:`._cache` gives all compiled functions one numba cache stamp.
+The twin's config reaches it as an argument: the ``twin_hhi`` section as its typed model
+(:class:`hapsal.config_models.TwinHhi`, attribute access), validated once at the boundary
+(the CLI, or :func:`load_config` for a file the caller names) and not checked again inside.
+Modules: :mod:`.script` (scripts, tokens), :mod:`.draws` (dyads and trial draws),
+:mod:`.agent` (a partner as arrays), :mod:`.plan` and :mod:`.update` (intention state
+machine), :mod:`.impedance` (force law), :mod:`.body` (rigid body, table contact),
+:mod:`.loop` (the compiled 1 kHz loop), :mod:`.sensors`, :mod:`.truth`, :mod:`.simulate`;
+:mod:`.reference` keeps the pure-Python loop the compiled one is tested against;
+:mod:`._cache` gives all compiled functions one numba cache stamp.
 Parameters and their sources: config/sections/twin_hhi.yaml (schema
 workflow/schemas/sections/).
 """

@@ -10,11 +10,15 @@ re-association or fused multiply-add).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
 
 from hapsal.twin.rigid_body import box_inertia, point_inertia
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
 
 # Body state X: position, velocity (world), unit quaternion (object -> world), body-frame
 # angular velocity.
@@ -26,24 +30,26 @@ N_X = 13
 N_C = 21
 
 
-def geometry(cfg: dict) -> dict:
+def geometry(cfg: TwinHhi) -> dict:
     """Masses, inertia and attachment points of the Section 2.1.1 object."""
-    m_body = float(cfg["object"]["body_mass_kg"])
-    m_handle = float(cfg["object"]["handle_mass_kg"])
-    m_sensor = float(cfg["object"]["sensor_mass_kg"])
-    frac = float(cfg["object"]["sensor_outboard_fraction"])
-    size = tuple(float(v) for v in cfg["object"]["size_m"])
+    obj = cfg.object
+    m_body = float(obj.body_mass_kg)
+    m_handle = float(obj.handle_mass_kg)
+    m_sensor = float(obj.sensor_mass_kg)
+    frac = float(obj.sensor_outboard_fraction)
+    size = tuple(float(v) for v in obj.size_m)
     m_tool = m_handle + frac * m_sensor  # carried by the hand side of each gauge
     m_in = (1.0 - frac) * m_sensor
     mass = m_body + 2.0 * (m_handle + m_sensor)
-    geo: dict = {"mass": mass, "m_tool": m_tool, "size": size, "g": float(cfg["gravity_m_s2"])}
+    geo: dict = {"mass": mass, "m_tool": m_tool, "size": size, "g": float(cfg.gravity_m_s2)}
     inertia = box_inertia(m_body, *size)
     geo["grip"], geo["handle"], geo["sensor_pos"], geo["sensor_rot"] = {}, {}, {}, {}
     for k in "ES":
-        geo["grip"][k] = tuple(float(v) for v in cfg["object"]["grip_m"][k])
-        geo["handle"][k] = tuple(float(v) for v in cfg["object"]["handle_com_m"][k])
-        geo["sensor_pos"][k] = tuple(float(v) for v in cfg["sensors"][k]["position_m"])
-        rot = np.asarray(cfg["sensors"][k]["rotation_sensor_to_object"], dtype=float)
+        sensor = getattr(cfg.sensors, k)
+        geo["grip"][k] = tuple(float(v) for v in getattr(obj.grip_m, k))
+        geo["handle"][k] = tuple(float(v) for v in getattr(obj.handle_com_m, k))
+        geo["sensor_pos"][k] = tuple(float(v) for v in sensor.position_m)
+        rot = np.asarray(sensor.rotation_sensor_to_object, dtype=float)
         # the schema gives a 3x3 matrix; that it is a proper rotation it cannot state
         if not np.allclose(rot @ rot.T, np.eye(3), atol=1e-6) \
                 or not np.isclose(np.linalg.det(rot), 1.0, atol=1e-6):
@@ -55,14 +61,15 @@ def geometry(cfg: dict) -> dict:
         inertia = inertia + point_inertia(m_in, geo["sensor_pos"][k])
     geo["I"] = (float(inertia[0, 0]), float(inertia[1, 1]), float(inertia[2, 2]))
     geo["Ixx"] = geo["I"][0]
-    d_red, d_black = float(cfg["task"]["d_red_m"]), float(cfg["task"]["d_black_m"])
-    u_red = np.asarray(cfg["task"]["red_direction_world"], dtype=float)
-    u_black = np.asarray(cfg["task"]["black_direction_world"], dtype=float)
+    task = cfg.task
+    d_red, d_black = float(task.d_red_m), float(task.d_black_m)
+    u_red = np.asarray(task.red_direction_world, dtype=float)
+    u_black = np.asarray(task.black_direction_world, dtype=float)
     red = d_red * u_red / np.linalg.norm(u_red)
     black = red + d_black * u_black / np.linalg.norm(u_black)
     geo["targets"] = {"red": (float(red[1]), float(red[2])),
                       "black": (float(black[1]), float(black[2]))}
-    geo["beeps"] = tuple(float(b) for b in cfg["beeps_s"])
+    geo["beeps"] = tuple(float(b) for b in cfg.beeps_s)
     if geo["beeps"][1] <= geo["beeps"][0]:  # cross-field; the schema gives two times >= 0
         raise ValueError(f"twin_hhi config: 'beeps_s' = {list(geo['beeps'])}: the start beep "
                          "is not after the grasp beep. Fix: give [grasp, start] with start > "
@@ -70,7 +77,7 @@ def geometry(cfg: dict) -> dict:
     return geo
 
 
-def body_constants(cfg: dict, geo: dict, n_g: tuple, vq2: float, wq2: float,
+def body_constants(cfg: TwinHhi, geo: dict, n_g: tuple, vq2: float, wq2: float,
                    dt: float) -> np.ndarray:
     """Constants of the physics step as one float array (indices ``C_*``): mass, gravity,
     inertia, half sizes, table contact (resting COM exactly at the world origin), the
@@ -78,20 +85,21 @@ def body_constants(cfg: dict, geo: dict, n_g: tuple, vq2: float, wq2: float,
     m = geo["mass"]
     g0 = geo["g"]
     hx, hy, hz = (0.5 * v for v in geo["size"])
-    k_c = float(cfg["table"]["stiffness_n_per_m"])
+    table = cfg.table
+    k_c = float(table.stiffness_n_per_m)
     c = np.zeros(N_C)
     c[[C_M, C_G0, C_IXX, C_IYY, C_IZZ]] = (m, g0) + tuple(geo["I"])
     c[[C_HX, C_HY, C_HZ]] = hx, hy, hz
     c[C_KC] = k_c
-    c[C_CC] = float(cfg["table"]["damping_ns_per_m"])
-    c[C_CT] = float(cfg["table"]["tangential_damping_ns_per_m"])
-    c[C_MU] = float(cfg["table"]["friction_coefficient"])
+    c[C_CC] = float(table.damping_ns_per_m)
+    c[C_CT] = float(table.tangential_damping_ns_per_m)
+    c[C_MU] = float(table.friction_coefficient)
     c[C_XT] = -hx + m * g0 / (4.0 * k_c)
-    c[C_LIFT] = 0.5 * float(cfg["task"]["lift_height_m"])
+    c[C_LIFT] = 0.5 * float(cfg.task.lift_height_m)
     c[C_VQ2], c[C_WQ2] = vq2, wq2
-    c[C_AQ] = dt / float(cfg["agents"]["quiet_filter_s"])
+    c[C_AQ] = dt / float(cfg.agents.quiet_filter_s)
     c[[C_NGX, C_NGY, C_NGZ]] = n_g
-    c[C_SETTLE_END] = float(cfg["settle_after_end_s"])
+    c[C_SETTLE_END] = float(cfg.settle_after_end_s)
     return c
 
 

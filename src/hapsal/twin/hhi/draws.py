@@ -9,9 +9,13 @@ draws and the callers keep the order of the original loop.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Dist, ResolutionProbabilities, TwinHhi
 
 _DYAD_KEYS_COMMON = ("stiffness_n_per_m", "damping_ns_per_m", "rot_stiffness_nm_per_rad",
                      "rot_damping_nms_per_rad", "reaction_time_s", "speed_factor",
@@ -20,17 +24,17 @@ _DYAD_KEYS_SUBJECT = ("yield_time_s", "post_yield_dwell_s")
 CONFLICT_MODES = ("subject_yields", "compromise", "hold_weakens")
 
 
-def _draw_spec(rng: np.random.Generator, spec: dict, key: str) -> float:
+def _draw_spec(rng: np.random.Generator, spec: Dist, key: str) -> float:
     """One draw of a truncated normal ``{mean, sd, min, max}`` (a schema ``dist``)."""
-    mean, sd, lo, hi = (float(spec[k]) for k in ("mean", "sd", "min", "max"))
+    mean, sd, lo, hi = (float(v) for v in (spec.mean, spec.sd, spec.min, spec.max))
     if lo > hi:  # cross-field rule the schema cannot state
         raise ValueError(f"twin_hhi config: '{key}': min {lo:g} > max {hi:g}. Fix: give "
                          "min <= max.")
     return float(np.clip(mean + sd * rng.standard_normal(), lo, hi))
 
 
-def draw_dyad(cfg: dict, seed: int) -> dict:
-    """Per-dyad partner parameters drawn from ``cfg['dyad']`` with default_rng(seed) (pure).
+def draw_dyad(cfg: TwinHhi, seed: int) -> dict:
+    """Per-dyad partner parameters drawn from ``cfg.dyad`` with default_rng(seed) (pure).
 
     Returns ``{"experimenter": {...}, "subject": {...}}``; ``grip_torque_nm`` is a 3-vector
     (object frame) of the constant wrist torque that comes with each partner's grasp.
@@ -38,10 +42,10 @@ def draw_dyad(cfg: dict, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     out: dict = {}
     for role in ("experimenter", "subject"):
-        specs = cfg["dyad"][role]
+        specs = getattr(cfg.dyad, role)
         keys = _DYAD_KEYS_COMMON + (_DYAD_KEYS_SUBJECT if role == "subject" else ())
-        par = {k: _draw_spec(rng, specs[k], f"dyad.{role}.{k}") for k in keys}
-        gspec = specs["grip_torque_nm"]
+        par = {k: _draw_spec(rng, getattr(specs, k), f"dyad.{role}.{k}") for k in keys}
+        gspec = specs.grip_torque_nm
         par["grip_torque_nm"] = [_draw_spec(rng, gspec, f"dyad.{role}.grip_torque_nm")
                                  for _ in range(3)]
         out[role] = par
@@ -60,10 +64,12 @@ def dyad_factor(rng: np.random.Generator, cv: float) -> float:
     return float(np.clip(1.0 + cv * rng.standard_normal(), 1.0 - 2.5 * cv, 1.0 + 2.5 * cv))
 
 
-def draw_conflict_mode(rng: np.random.Generator, probabilities: dict) -> str:
+def draw_conflict_mode(rng: np.random.Generator,
+                       probabilities: ResolutionProbabilities) -> str:
     """One conflict-resolution mode (CONFLICT_MODES) drawn with the configured probabilities
-    (the schema gives each mode a probability in [0, 1])."""
-    p = np.array([float(probabilities[k]) for k in CONFLICT_MODES])
+    (``conflict.resolution_probabilities``; the schema gives each mode a probability in
+    [0, 1])."""
+    p = np.array([float(getattr(probabilities, k)) for k in CONFLICT_MODES])
     if not math.isclose(p.sum(), 1.0, abs_tol=1e-6):  # cross-field: the schema cannot sum
         raise ValueError("twin_hhi config: 'conflict.resolution_probabilities' sum to "
                          f"{p.sum():g}. Fix: make the three probabilities sum to 1.")
@@ -71,16 +77,16 @@ def draw_conflict_mode(rng: np.random.Generator, probabilities: dict) -> str:
                                               side="right"))]
 
 
-def _draw_shared(cfg: dict, seed: int) -> dict:
+def _draw_shared(cfg: TwinHhi, seed: int) -> dict:
     """Dyad-level traits shared by both partners: amplitude and speed factors, mean internal
     force (N, squeeze > 0) and, with ``conflict.draw_per: dyad``, the resolution mode."""
     rng = stream(seed, 13)
-    shared = {"amplitude_factor": dyad_factor(rng, float(cfg["dyad"]["amplitude_cv"])),
-              "speed_factor": dyad_factor(rng, float(cfg["dyad"]["speed_cv"])),
-              "internal_force_N": _draw_spec(rng, cfg["internal_force"]["dyad_mean_N"],
+    shared = {"amplitude_factor": dyad_factor(rng, float(cfg.dyad.amplitude_cv)),
+              "speed_factor": dyad_factor(rng, float(cfg.dyad.speed_cv)),
+              "internal_force_N": _draw_spec(rng, cfg.internal_force.dyad_mean_N,
                                              "internal_force.dyad_mean_N")}
-    per = cfg["conflict"]["draw_per"]  # dyad or trial (schema enum)
-    mode = draw_conflict_mode(rng, cfg["conflict"]["resolution_probabilities"])
+    per = cfg.conflict.draw_per  # dyad or trial (schema enum)
+    mode = draw_conflict_mode(rng, cfg.conflict.resolution_probabilities)
     shared["conflict_mode"] = mode if per == "dyad" else None
     return shared
 
@@ -107,16 +113,16 @@ def tremor(rng: np.random.Generator, n: int, sd_force: float, fc: float, fs: flo
     return col
 
 
-def agent_jitter(rng: np.random.Generator, par: dict, cfg: dict, shared: dict,
+def agent_jitter(rng: np.random.Generator, par: dict, cfg: TwinHhi, shared: dict,
                  n_tokens: int) -> tuple[list, list]:
     """Per-primitive reaction times and speed factors of one partner (Section 2.1.3): first
     ``n_tokens + 4`` reaction-time normals, then as many speed normals."""
-    ag = cfg["agents"]
+    ag = cfg.agents
     n_draw = n_tokens + 4
     rt0 = par["reaction_time_s"]
-    jit = float(ag["reaction_jitter_s"])
+    jit = float(ag.reaction_jitter_s)
     rts = [max(0.1, rt0 + jit * v) for v in rng.standard_normal(n_draw)]
-    sj = float(ag["speed_jitter"])
+    sj = float(ag.speed_jitter)
     speeds = [par["speed_factor"] * float(shared["speed_factor"]) * max(0.5, 1.0 + sj * v)
               for v in rng.standard_normal(n_draw)]
     return rts, speeds

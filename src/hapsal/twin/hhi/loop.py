@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numba import njit
@@ -49,6 +50,9 @@ from hapsal.twin.hhi.plan import _pmin
 from hapsal.twin.hhi.script import scripts
 from hapsal.twin.hhi.update import update
 
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
+
 N_LOG = 33  # R (9), p (3), a (3), w_b (3), alpha_b (3), E wrench (6), S wrench (6)
 
 
@@ -56,7 +60,7 @@ N_LOG = 33  # R (9), p (3), a (3), w_b (3), alpha_b (3), E wrench (6), S wrench 
 class TrialSetup:
     """Everything one trial's loop needs, all draws made (see the module docstring)."""
 
-    cfg: dict
+    cfg: TwinHhi
     geo: dict
     dyad: dict
     mode: str
@@ -86,12 +90,12 @@ class LoopResult:
     experimenter_gives_in: int
 
 
-def prepare(cfg: dict, dyad: dict, scenario: str, seed: int) -> TrialSetup:
+def prepare(cfg: TwinHhi, dyad: dict, scenario: str, seed: int) -> TrialSetup:
     """Draw one trial of ``scenario`` for ``dyad`` (:func:`hapsal.twin.hhi.draws.draw_dyad`)
     from ``seed``; the cross-field checks the schema cannot state are made here."""
     geo = geometry(cfg)
-    fs = float(cfg["sample_rate_hz"])
-    sub = int(cfg["physics_substeps"])
+    fs = float(cfg.sample_rate_hz)
+    sub = int(cfg.physics_substeps)
     e_tokens, s_tokens = scripts(cfg, scenario)
     for role in ("experimenter", "subject", "shared"):
         if role not in dyad:
@@ -101,33 +105,33 @@ def prepare(cfg: dict, dyad: dict, scenario: str, seed: int) -> TrialSetup:
     rng_new = stream(seed, 13)  # internal force and per-trial conflict mode
     mode = shared["conflict_mode"]
     if mode is None:
-        mode = draw_conflict_mode(rng_new, cfg["conflict"]["resolution_probabilities"])
-    n_cap = int(round(float(cfg["max_duration_s"]) * fs)) + 1
-    fc = float(cfg["agents"]["tremor_cutoff_hz"])
+        mode = draw_conflict_mode(rng_new, cfg.conflict.resolution_probabilities)
+    n_cap = int(round(float(cfg.max_duration_s) * fs)) + 1
+    fc = float(cfg.agents.tremor_cutoff_hz)
     noise, jitter = {}, {}
     for role, key, toks in (("E", "experimenter", e_tokens), ("S", "subject", s_tokens)):
         noise[role] = tremor(rng, n_cap, dyad[key]["force_noise_n"], fc, fs)
         jitter[role] = agent_jitter(rng, dyad[key], cfg, shared, len(toks))
     f_int = internal_force_series(
         rng_new, n_cap, float(shared["internal_force_N"]),
-        float(cfg["internal_force"]["within_trial_sd_N"]),
-        float(cfg["internal_force"]["time_constant_s"]), fs)
+        float(cfg.internal_force.within_trial_sd_N),
+        float(cfg.internal_force.time_constant_s), fs)
     n_g = np.subtract(geo["grip"]["E"], geo["grip"]["S"])
     if not np.linalg.norm(n_g) > 0:  # cross-field rule the schema cannot state
         raise ValueError("twin_hhi config: 'object.grip_m': E and S grip at the same point. "
                          "Fix: give the two grips different positions.")
     n_g = tuple(float(v) for v in n_g / np.linalg.norm(n_g))
-    dec = max(1, int(round(float(cfg["truth"]["decimation_s"]) * fs)))
+    dec = max(1, int(round(float(cfg.truth.decimation_s) * fs)))
     return TrialSetup(cfg, geo, dyad, mode, {"E": e_tokens, "S": s_tokens}, jitter, noise,
                       f_int, n_g, fs, sub, 1.0 / (fs * sub), n_cap,
-                      float(cfg["settle_after_end_s"]), dec, rng)
+                      float(cfg.settle_after_end_s), dec, rng)
 
 
 def run_compiled(setup: TrialSetup) -> LoopResult:
     """Run the trial loop of ``setup`` compiled (:func:`_loop`)."""
     cfg, geo = setup.cfg, setup.geo
-    vq = float(cfg["agents"]["quiet_speed_m_s"])
-    wq = float(cfg["agents"]["quiet_rate_rad_s"])
+    vq = float(cfg.agents.quiet_speed_m_s)
+    wq = float(cfg.agents.quiet_rate_rad_s)
     c = body_constants(cfg, geo, setup.n_g, vq ** 2, wq ** 2, setup.dt)
     targets = np.array([geo["targets"]["red"], geo["targets"]["black"]], dtype=float)
     arrays = []

@@ -7,18 +7,23 @@ this module turns that log into the raw table in one pass.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pandas as pd
 
 from hapsal.io.schema import CANONICAL_UNITS, FT_AXES, required_columns
 from hapsal.twin.rigid_body import euler_xyz_from_matrix
 
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
+
 #: Raw-table columns and their units: the canonical pHHI layout of :mod:`hapsal.io.schema`.
 _COLUMNS = tuple(required_columns("hhi"))
 _UNITS = {c: CANONICAL_UNITS[c] for c in _COLUMNS}
 
 
-def sensor_table(cfg: dict, geo: dict, L: np.ndarray, fs: float,
+def sensor_table(cfg: TwinHhi, geo: dict, L: np.ndarray, fs: float,
                   rng: np.random.Generator) -> pd.DataFrame:
     """F/T sensor model (handle wrench on the body, noise, bias, quantisation, saturation)
     and the 25 Hz camera (noise, zero-order hold)."""
@@ -34,11 +39,11 @@ def sensor_table(cfg: dict, geo: dict, L: np.ndarray, fs: float,
     g_w = np.zeros((n, 3))
     g_w[:, 0] = -geo["g"]
     spec_o = to_obj(g_w - acc)  # gravity minus COM acceleration, object frame
-    sens = cfg["sensors"]
-    res_f = float(sens["resolution_force_n"])
-    res_t = float(sens["resolution_torque_nm"])
-    rng_f = np.asarray(sens["range_force_n"], dtype=float)
-    rng_t = np.asarray(sens["range_torque_nm"], dtype=float)
+    sens = cfg.sensors
+    res_f = float(sens.resolution_force_n)
+    res_t = float(sens.resolution_torque_nm)
+    rng_f = np.asarray(sens.range_force_n, dtype=float)
+    rng_t = np.asarray(sens.range_torque_nm, dtype=float)
     cols: dict = {"time": np.arange(n, dtype=float) / fs}
     m_tool = geo["m_tool"]
     for k, off in (("E", 21), ("S", 27)):
@@ -55,26 +60,26 @@ def sensor_table(cfg: dict, geo: dict, L: np.ndarray, fs: float,
         Rso = geo["sensor_rot"][k]
         F_sens = F_s @ Rso  # R_so^T F for row vectors
         T_sens = T_s @ Rso
-        F_sens += float(sens["bias_force_n"]) * rng.standard_normal(3)
-        T_sens += float(sens["bias_torque_nm"]) * rng.standard_normal(3)
-        F_sens += float(sens["noise_force_n"]) * rng.standard_normal((n, 3))
-        T_sens += float(sens["noise_torque_nm"]) * rng.standard_normal((n, 3))
+        F_sens += float(sens.bias_force_n) * rng.standard_normal(3)
+        T_sens += float(sens.bias_torque_nm) * rng.standard_normal(3)
+        F_sens += float(sens.noise_force_n) * rng.standard_normal((n, 3))
+        T_sens += float(sens.noise_torque_nm) * rng.standard_normal((n, 3))
         F_sens = np.clip(np.round(F_sens / res_f) * res_f, -rng_f, rng_f)
         T_sens = np.clip(np.round(T_sens / res_t) * res_t, -rng_t, rng_t)
         for c in range(3):
             cols[f"{k}_{FT_AXES[c]}"] = F_sens[:, c]
             cols[f"{k}_{FT_AXES[c + 3]}"] = T_sens[:, c]
     # camera: frames at offset + k / rate, zero-order held to the F/T clock
-    cam = cfg["camera"]
-    rate = float(cam["rate_hz"])
+    cam = cfg.camera
+    rate = float(cam.rate_hz)
     offset = rng.uniform(0.0, 1.0 / rate)
     t = cols["time"]
     n_frames = int(np.floor((t[-1] - offset) * rate)) + 1 if n else 0
     n_frames = max(n_frames, 1)
     frame_idx = np.clip(np.round((offset + np.arange(n_frames) / rate) * fs).astype(int), 0, n - 1)
-    p_cam = pos[frame_idx] + float(cam["noise_position_m"]) * rng.standard_normal((n_frames, 3))
+    p_cam = pos[frame_idx] + float(cam.noise_position_m) * rng.standard_normal((n_frames, 3))
     e_cam = euler_xyz_from_matrix(Rm[frame_idx]) + \
-        float(cam["noise_angle_rad"]) * rng.standard_normal((n_frames, 3))
+        float(cam.noise_angle_rad) * rng.standard_normal((n_frames, 3))
     k_of_t = np.clip(np.floor((t - offset) * rate).astype(int), 0, n_frames - 1)
     for c, name in enumerate(("pos_x", "pos_y", "pos_z")):
         cols[name] = p_cam[k_of_t, c]

@@ -4,6 +4,7 @@ ground truth and the sidecar of each trial."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
@@ -13,6 +14,9 @@ from hapsal.twin.hhi.loop import LoopResult, TrialSetup, prepare, run_compiled
 from hapsal.twin.hhi.sensors import _UNITS, sensor_table
 from hapsal.twin.hhi.truth import truth_segments
 from hapsal.twin.seeding import trial_seed  # one scheme for both twins
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
 
 
 @dataclass
@@ -24,7 +28,7 @@ class SimulatedTrial:
     truth: pd.DataFrame
 
 
-def simulate_trial(cfg: dict, dyad: dict, scenario: str, trial_id: str, subject: str,
+def simulate_trial(cfg: TwinHhi, dyad: dict, scenario: str, trial_id: str, subject: str,
                    seed: int) -> SimulatedTrial:
     """Simulate one pHHI trial of ``scenario`` (Table 2.1) for a dyad from :func:`draw_dyad`.
 
@@ -48,7 +52,7 @@ def finish_trial(setup: TrialSetup, res: LoopResult, scenario: str, trial_id: st
     n_out, ended, mode = res.n_out, res.ended, setup.mode
     meta = {
         "study": "hhi", "subject": subject, "trial": trial_id, "scenario": scenario,
-        "sample_rate_hz": int(fs), "camera_rate_hz": float(cfg["camera"]["rate_hz"]),
+        "sample_rate_hz": int(fs), "camera_rate_hz": float(cfg.camera.rate_hz),
         "beeps_s": list(geo["beeps"]), "units": dict(_UNITS),
         "frames": {
             "world": "origin at the object's resting position on the table, X up, "
@@ -77,16 +81,17 @@ def finish_trial(setup: TrialSetup, res: LoopResult, scenario: str, trial_id: st
     return SimulatedTrial(data=data, meta=meta, truth=truth)
 
 
-def simulate_subject(cfg: dict, subject: str, seed: int,
+def simulate_subject(cfg: TwinHhi, subject: str, seed: int,
                      trials: list[tuple[str, str]]) -> list[SimulatedTrial]:
     """Simulate all ``trials`` [(trial_id, scenario), ...] of one subject (one dyad).
 
     The dyad is drawn once from the subject seed; trial k uses :func:`trial_seed`(seed, k).
-    ``cfg`` is a *validated* ``twin_hhi`` section: the boundary checks it once (the CLI's
-    ``--params-json`` / ``--config``, :func:`hapsal.twin.hhi.load_config` for a file,
-    :func:`hapsal.config.validate_section` for a dict built by hand); it is not checked
-    again here. The cross-field rules the schema cannot state are the twin's own and still
-    raise on the way (draws, script, body and loop set-up).
+    ``cfg`` is a *validated* ``twin_hhi`` section as its typed model: the boundary checks
+    it once (the CLI's ``--params-json`` / ``--config``, :func:`hapsal.twin.hhi.load_config`
+    for a file, :func:`hapsal.config.validate_section` then :func:`hapsal.config.typed` for
+    a dict built by hand); it is not checked again here. The cross-field rules the schema
+    cannot state are the twin's own and still raise on the way (draws, script, body and
+    loop set-up).
     """
     dyad = draw_dyad(cfg, seed)
     return [simulate_trial(cfg, dyad, scen, tid, subject, trial_seed(seed, k))

@@ -9,10 +9,15 @@ does not move considerably (Section 2.1.5). Nothing here is written into any sig
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pandas as pd
 
 from hapsal.protocol import HHI_BEHAVIOURS
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHhi
 
 # Intention codes used for the ground truth (Section 2.1.2 definitions).
 _K_IDLE, _K_T, _K_R, _K_HOLD, _K_FOLLOW, _K_UD = 0, 1, 2, 3, 4, 5
@@ -78,7 +83,7 @@ def _static_conflicts(code: np.ndarray, pose: np.ndarray, fs: float, lim_m: floa
     return out
 
 
-def truth_segments(cfg: dict, I: np.ndarray, t_total: float,
+def truth_segments(cfg: TwinHhi, I: np.ndarray, t_total: float,
                    pose: np.ndarray | None = None) -> pd.DataFrame:
     """Ground-truth segments from the agents' intention states (Section 2.1.2 definitions).
 
@@ -96,9 +101,9 @@ def truth_segments(cfg: dict, I: np.ndarray, t_total: float,
     noise-free log rows (rotation matrix, world position; :data:`hapsal.twin.hhi.loop.N_LOG`
     columns) at the intention samples.
     """
-    tr = cfg["truth"]
-    tol = float(tr["same_target_tolerance_m"])
-    min_seg = float(tr["min_segment_s"])
+    tr = cfg.truth
+    tol = float(tr.same_target_tolerance_m)
+    min_seg = float(tr.min_segment_s)
     empty = pd.DataFrame({"t_start": pd.Series(dtype=float), "t_end": pd.Series(dtype=float),
                           "behaviour": pd.Series(dtype=object)})
     if I.size == 0:
@@ -122,19 +127,19 @@ def truth_segments(cfg: dict, I: np.ndarray, t_total: float,
     code[rot & okR] = 3
     code[rot & ~okR] = 4
     dt = float(np.median(np.diff(t))) if t.size > 1 else 0.01
-    if tr["conflict_requires_static"]:  # required by the schema (twin_hhi.truth)
+    if tr.conflict_requires_static:  # required by the schema (twin_hhi.truth)
         if pose is None or len(pose) != t.size:
             raise ValueError(
                 "truth_segments: twin_hhi.truth.conflict_requires_static is true but the "
                 f"object pose has {0 if pose is None else len(pose)} rows for {t.size} "
                 "intention samples. Fix: pass the loop log at the intention samples "
                 "(res.log[::setup.dec]), or set conflict_requires_static: false.")
-        ag = cfg["agents"]
+        ag = cfg.agents
         code = _static_conflicts(code, np.asarray(pose, dtype=float), 1.0 / dt,
-                                 float(tr["static_excursion_m"]),
-                                 float(tr["static_excursion_rad"]),
-                                 float(ag["quiet_speed_m_s"]), float(ag["quiet_rate_rad_s"]),
-                                 rearm=tr["after_movement"] == "conflict")
+                                 float(tr.static_excursion_m),
+                                 float(tr.static_excursion_rad),
+                                 float(ag.quiet_speed_m_s), float(ag.quiet_rate_rad_s),
+                                 rearm=tr.after_movement == "conflict")
     change = np.flatnonzero(np.diff(code)) + 1
     starts = np.concatenate([[0], change])
     ends = np.concatenate([change, [t.size]])
