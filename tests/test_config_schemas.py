@@ -74,14 +74,16 @@ def string_words(text: str) -> set[str]:
     """Words inside the string literals of Python/Snakemake ``text``; comments and
     docstrings (a string that is a statement of its own) are skipped."""
     words: set[str] = set()
-    prev = tokenize.NEWLINE
+    prev, prev_string = tokenize.NEWLINE, ""
     for tok in tokenize.generate_tokens(io.StringIO(text).readline):
         if tok.type == tokenize.STRING and prev not in (
                 tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT, tokenize.NL):
             body = tok.string[tok.string.find(tok.string[-1]):]  # without an f/r/b prefix
             words.update(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", body))
+        elif tok.type == tokenize.NAME and prev_string == ".":  # typed config: cfg.alpha
+            words.add(tok.string)
         if tok.type not in (tokenize.COMMENT, tokenize.NL):
-            prev = tok.type
+            prev, prev_string = tok.type, tok.string
     return words
 
 

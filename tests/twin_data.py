@@ -36,3 +36,22 @@ def with_scenario(cfg: dict, experimenter: list, subject: list,
     c["scenarios"]["Test"] = {**c["scenarios"]["Sc1"], "experimenter": experimenter}
     c["task"]["subject_script"] = subject
     return with_mode(c, mode)
+
+
+# ----------------------------------------------------------------------------- pHRI twin
+def twin_hri_dict() -> dict:
+    """The shipped ``config/sections/twin_hri.yaml`` section as a mapping (complete: every
+    key the schema gives a default is in the file), to edit a copy of."""
+    import yaml
+
+    return yaml.safe_load((ROOT / "config" / "sections" / "twin_hri.yaml").read_text())[
+        "twin_hri"]
+
+
+def hri_config(data: dict | None = None, what: str = "config"):
+    """``data`` (default: :func:`twin_hri_dict`) as the typed ``twin_hri`` model the pHRI
+    twin and controller take (:func:`hapsal.config.typed`: values as given; a partial
+    mapping gives a model whose absent keys raise ConfigError on access)."""
+    from hapsal.config import typed
+
+    return typed("twin_hri", twin_hri_dict() if data is None else data, what)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 
 import pandas as pd
+from twin_data import hri_config
 
 from hapsal.config import load_workflow_config
 from hapsal.hri.cohorts import SEED_STEP, cohort_redraws, summarise_cohorts
@@ -23,7 +24,7 @@ def test_each_cohort_gives_every_statement_and_the_four_reductions():
                                       "ES2": cfg["validation"]["scenarios"]["ES2"]}
     cfg["validation"]["repetitions"] = 1
     cfg["validation"]["extra_conditions"] = []
-    per = cohort_redraws(cfg, [("RV01", 3001), ("RV02", 3002)], 2,
+    per = cohort_redraws(hri_config(cfg), [("RV01", 3001), ("RV02", 3002)], 2,
                          OnlineClassifier(_Const()))
     st = per[per["kind"] == "statement"]
     assert len(st) == 2 * len(HRI_STATEMENTS)
@@ -83,7 +84,7 @@ def test_cohort_reductions_and_verdicts_from_the_condition_means_by_hand(monkeyp
     monkeypatch.setattr(cohorts, "task_statistics", task_statistics)
     cfg = copy.deepcopy(load_workflow_config()["twin_hri"])
     cfg.update(task_window="target_reached", task_speed_filter_s=0.3, task_threshold_frac=0.05)
-    per = cohort_redraws(cfg, [("RV01", 3001)], 2, OnlineClassifier(_Const()))
+    per = cohort_redraws(hri_config(cfg), [("RV01", 3001)], 2, OnlineClassifier(_Const()))
     assert calls["sim"] == [("RV01_r1", 3001 + SEED_STEP, "validation"),
                             ("RV01_r2", 3001 + 2 * SEED_STEP, "validation")]
     assert calls["metrics"] == {(0.05, "target_reached", 0.3)}

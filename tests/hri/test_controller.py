@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 import yaml
 from forest_data import ScriptedModel
+from twin_data import hri_config
 
 from hapsal.hri.controller import ControllerParams, RobotController
 from hapsal.hri.online import OnlineClassifier
@@ -360,15 +361,17 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_controller_params_from_the_config_section():
-    cfg = {"twin_hri": {
+    from hapsal.config import ConfigError
+
+    sec = {
         "sample_rate_hz": 250,
         "geometry": {"boundary_radius_m": 0.7, "base_xy": [0.1, -0.2]},
         "controller": {"K_A": 0.02, "tau_A": 0.06, "n": 25, "theta_thr": 0.1,
                        "estimator_min_force_N": 4.0, "estimator_ray": "last_sample",
                        "q_start": "estimate", "after_cp": "reestimate", "d_t": 0.09,
                        "d_s": 0.05, "xi": 100.0, "fatt_ramp_s": 0.4, "vote_window": 7,
-                       "vote_hop": 3}}}
-    p = ControllerParams.from_config(cfg)
+                       "vote_hop": 3}}
+    p = ControllerParams.from_config(hri_config(sec))
     assert p == ControllerParams(K_A=0.02, tau_A=0.06, n=25, theta_thr=0.1,
                                  estimator_min_force_N=4.0, estimator_ray="last_sample",
                                  q_start="estimate", after_cp="reestimate", d_t=0.09,
@@ -376,18 +379,17 @@ def test_controller_params_from_the_config_section():
                                  vote_hop=3, boundary_radius_m=0.7, base_xy=(0.1, -0.2),
                                  dt=1 / 250)
     assert isinstance(p.n, int) and isinstance(p.vote_hop, int) and isinstance(p.xi, float)
-    # the bare section works too
-    assert ControllerParams.from_config(dict(cfg["twin_hri"])) == p
     # a key the schema defaults is read strictly: left out, it is an error, not the code's
     # default (the validated config always holds it; issue 24)
-    sec = dict(cfg["twin_hri"])
+    sec = dict(sec)
     sec["controller"] = {k: v for k, v in sec["controller"].items()
                          if k != "estimator_min_force_N"}
-    with pytest.raises(KeyError, match="estimator_min_force_N"):
-        ControllerParams.from_config(sec)
+    with pytest.raises(ConfigError, match=r"twin_hri\.controller\.estimator_min_force_N: not "
+                       "passed"):
+        ControllerParams.from_config(hri_config(sec))
     # the shipped config gives the Section 3.2 values
     shipped = yaml.safe_load((ROOT / "config/sections/twin_hri.yaml").read_text())
-    q = ControllerParams.from_config(shipped)
+    q = ControllerParams.from_config(hri_config(shipped["twin_hri"]))
     assert (q.K_A, q.tau_A, q.n, q.vote_window, q.vote_hop) == (0.0167, 0.054, 30, 20, 10)
     assert q.dt == pytest.approx(1 / 125)
 

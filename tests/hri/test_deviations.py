@@ -8,6 +8,7 @@ import copy
 import numpy as np
 import pandas as pd
 import pytest
+from twin_data import hri_config
 
 from hapsal.config import load_workflow_config
 from hapsal.hri.deviations import (
@@ -20,7 +21,7 @@ from hapsal.hri.deviations import (
     deviation_variants,
 )
 from hapsal.twin.hri.loop import simulate_validation_trial
-from hapsal.twin.hri.plans import get, validation_plan
+from hapsal.twin.hri.plans import validation_plan
 from hapsal.twin.hri.subject import draw_subject
 from hapsal.twin.seeding import trial_seed
 
@@ -29,7 +30,7 @@ NAN = float("nan")
 
 @pytest.fixture(scope="module")
 def base():
-    return load_workflow_config()["twin_hri"]
+    return hri_config(load_workflow_config()["twin_hri"])
 
 
 def _changed(a: dict, b: dict, prefix: str = "") -> set[str]:
@@ -48,16 +49,29 @@ def _changed(a: dict, b: dict, prefix: str = "") -> set[str]:
 def test_each_variant_changes_exactly_its_own_keys(base):
     v = deviation_variants(base)
     assert list(v) == ["old", *FIXES, "new", *ALTERNATIVES] == list(VARIANT_LABELS)
-    assert v["new"] == base and v["new"] is not base
-    assert _changed(v["old"], base) == set(OLD_READINGS)
-    assert get(v["old"], "controller.estimator_min_force_N") == 5.0
-    assert get(v["old"], "controller.q_start") == "estimate"
+    raw = {name: var.as_dict() for name, var in v.items()}  # each variant as configured
+    assert raw["new"] == base.as_dict() and raw["new"] is not base.as_dict()
+    assert _changed(raw["old"], base.as_dict()) == set(OLD_READINGS)
+    assert v["old"].controller.estimator_min_force_N == 5.0
+    assert v["old"].controller.q_start == "estimate"
+    assert v["old"].human.arm_mass_kg.mean == 1.5 and v["new"].human.arm_mass_kg.mean == 0.55
     for name, keys in FIXES.items():  # old with just these keys back at the default
-        assert _changed(v[name], v["old"]) == set(keys), name
-        assert _changed(v[name], base) == set(OLD_READINGS) - set(keys), name
+        assert _changed(raw[name], raw["old"]) == set(keys), name
+        assert _changed(raw[name], base.as_dict()) == set(OLD_READINGS) - set(keys), name
     for name, (key, value) in ALTERNATIVES.items():  # the default with one key changed
-        assert _changed(v[name], base) == {key} and get(v[name], key) == value, name
-    assert get(base, "controller.q_start") == "trial_start"  # the variants copy, never edit
+        section, leaf = key.split(".")
+        assert _changed(raw[name], base.as_dict()) == {key}, name
+        assert getattr(getattr(v[name], section), leaf) == value, name
+    assert base.controller.q_start == "trial_start"  # the variants copy, never edit
+
+
+def test_a_sub_section_the_rule_did_not_pass_is_a_config_error_naming_it(base):
+    from hapsal.config import ConfigError
+
+    raw = {k: v for k, v in base.as_dict().items() if k != "controller"}
+    with pytest.raises(ConfigError, match=r"^--params-json: twin_hri\.controller: not passed "
+                       r"by the rule\. Fix: add 'controller'"):
+        deviation_variants(hri_config(raw, "--params-json"))
 
 
 def _trials():
@@ -102,8 +116,9 @@ def test_summary_reductions_and_effects_against_old_by_hand():
 
 @pytest.fixture(scope="module")
 def tiny(base):
-    cfg = copy.deepcopy(base)
-    cfg["validation"]["scenarios"] = {"ES1": cfg["validation"]["scenarios"]["ES1"]}
+    raw = copy.deepcopy(base.as_dict())
+    raw["validation"]["scenarios"] = {"ES1": raw["validation"]["scenarios"]["ES1"]}
+    cfg = hri_config(raw)
     return cfg, deviation_trials(cfg, [("RV01", 3001)], 1, ("C1", "C3_oracle"),
                                  ["old", "fix_floor"])
 

@@ -8,6 +8,7 @@ import copy
 import numpy as np
 import pandas as pd
 import pytest
+from twin_data import hri_config
 
 from hapsal.config import load_workflow_config
 from hapsal.hri.handover_sensitivity import SEED_OFFSET, _summary, handover_sensitivity
@@ -55,6 +56,7 @@ class _Const:
 def tiny_run():
     cfg = copy.deepcopy(load_workflow_config()["twin_hri"])
     cfg["validation"]["scenarios"] = {"ES1": cfg["validation"]["scenarios"]["ES1"]}
+    cfg = hri_config(cfg)
     return handover_sensitivity(cfg, [("RV01", 3001)], [2.0], repetitions=1,
                                 online_classifier=OnlineClassifier(_Const())), cfg
 

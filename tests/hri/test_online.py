@@ -10,6 +10,7 @@ import pytest
 from forest_data import ScriptedModel, synthetic_forest
 from sklearn.ensemble import RandomForestClassifier
 from sklearn.linear_model import LogisticRegression
+from twin_data import hri_config
 
 from hapsal import protocol
 from hapsal.features.sets import plane_based_names
@@ -63,8 +64,8 @@ def test_online_classifier_from_bundle(forest):
     names = plane_based_names(("H", "R"))
     feats = names[::-1]  # the model's columns in another order
     oc = OnlineClassifier.from_bundle({"model": rf, "features": feats, "classes": None},
-                                      {"twin_hri": {"controller": {"vote_window": 4,
-                                                                   "vote_hop": 2}}})
+                                      hri_config({"controller": {"vote_window": 4,
+                                                                 "vote_hop": 2}}))
     x = np.arange(30.0)
     oc.feature_fn = lambda *w: x
     np.testing.assert_array_equal(oc.features(*[np.zeros(3)] * 4), x[::-1])
@@ -191,7 +192,7 @@ def test_online_classifier_from_bundle_backends_order_and_voting(small_forest):
     rf, X = small_forest
     names = plane_based_names(("H", "R"))
     feats = names[::-1]  # the model's columns in another order
-    cfg = {"twin_hri": {"controller": {"vote_window": 4, "vote_hop": 2}}}
+    cfg = hri_config({"controller": {"vote_window": 4, "vote_hop": 2}})
     oc = OnlineClassifier.from_bundle({"model": rf, "features": feats}, cfg)
     assert isinstance(oc.model, FastForest)
     assert (oc.voter.window, oc.voter.hop) == (4, 2)
@@ -199,15 +200,19 @@ def test_online_classifier_from_bundle_backends_order_and_voting(small_forest):
     x = np.arange(30.0)
     oc.feature_fn = lambda *w: x
     np.testing.assert_array_equal(oc.features(*[np.zeros(3)] * 4), x[::-1])
-    # the bare twin_hri section works too; without cfg the paper's 20/10 buffer
+    # the numpy backend reads the same buffer; without cfg the paper's 20/10 buffer
     bare = OnlineClassifier.from_bundle({"model": rf, "features": names},
-                                        cfg["twin_hri"], backend="numpy")
+                                        cfg, backend="numpy")
     assert isinstance(bare.model, NumpyForest) and (bare.voter.window, bare.voter.hop) == (4, 2)
     dflt = OnlineClassifier.from_bundle({"model": rf, "features": names}, backend="numpy")
     assert (dflt.voter.window, dflt.voter.hop) == (20, 10)
-    # a config without the controller's keys is an error, not the 20/10 default (issue 24)
-    with pytest.raises(KeyError, match="controller"):
-        OnlineClassifier.from_bundle({"model": rf, "features": names}, {}, backend="numpy")
+    # a config without the controller's keys is an error naming the key, not the 20/10
+    # default (issue 24)
+    from hapsal.config import ConfigError
+
+    with pytest.raises(ConfigError, match=r"twin_hri\.controller: not passed by the rule"):
+        OnlineClassifier.from_bundle({"model": rf, "features": names}, hri_config({}),
+                                     backend="numpy")
     np.testing.assert_array_equal(dflt.feature_index, np.arange(30))
     # the same predictions as the forest on the reordered features
     dflt.feature_fn = lambda *w: X[3]

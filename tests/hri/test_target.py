@@ -121,9 +121,11 @@ def test_defaults_are_the_papers_reading():
     p = ControllerParams()
     assert (p.estimator_min_force_N, p.estimator_ray, p.q_start) == (0.0, "settled_mean",
                                                                      "trial_start")
+    from twin_data import hri_config
+
     from hapsal.config import load_workflow_config
 
-    ctl = ControllerParams.from_config(load_workflow_config()["twin_hri"])
+    ctl = ControllerParams.from_config(hri_config(load_workflow_config()["twin_hri"]))
     assert (ctl.estimator_min_force_N, ctl.estimator_ray, ctl.q_start) == (
         0.0, "settled_mean", "trial_start")
 

@@ -170,8 +170,9 @@ def test_the_simulated_pHRI_plans_are_the_plans_the_snakefile_lists():
     with keys sorted as strings the 16 training scenarios (TS1..TS16) were permuted in
     another order than the Snakefile's plan (a stage simulated TS9 where the plan said
     TS16)."""
-    from hapsal.config import load_workflow_config, params_section
+    from hapsal.config import load_workflow_config, params_section, typed
     from hapsal.twin.hri import training_plan, validation_plan
+    from hapsal.twin.hri.plans import training_order
 
     config = load_workflow_config()
     assert config["twin_hri"]["training"].get("order") is None  # the seeded permutation
@@ -180,5 +181,9 @@ def test_the_simulated_pHRI_plans_are_the_plans_the_snakefile_lists():
         sp("twin_hri", drop=drop))) for exp, drop in (
             ("training", ("validation", *TWIN_HRI_NOT_SIMULATED)),
             ("validation", TWIN_HRI_NOT_SIMULATED))}
-    assert training_plan(passed["training"]) == training_plan(config["twin_hri"])
-    assert validation_plan(passed["validation"]) == validation_plan(config["twin_hri"])
+    whole = typed("twin_hri", config["twin_hri"])
+    assert training_plan(passed["training"]) == training_plan(whole)
+    assert validation_plan(passed["validation"]) == validation_plan(whole)
+    tr = config["twin_hri"]["training"]  # the Snakefile's plan (hapsal.plan.study.build_plan)
+    assert training_plan(whole) == training_order(tr["scenarios"], tr["repetitions"],
+                                                  tr["order_seed"], tr.get("order"))

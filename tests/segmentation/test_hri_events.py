@@ -269,10 +269,12 @@ def _robot_nearer(t_park):
 
 # --------------------------------------------------------------------------- twin trials
 def _twin_trial(scenario, seed):
+    from hapsal.config import typed
     from hapsal.torque.summation import torque_table
     from hapsal.twin import hri as twin
 
-    cfg = yaml.safe_load((ROOT / "config/sections/twin_hri.yaml").read_text())["twin_hri"]
+    cfg = typed("twin_hri", yaml.safe_load((ROOT / "config/sections/twin_hri.yaml")
+                                           .read_text())["twin_hri"])
     subj = twin.draw_subject(cfg, seed)
     tr = twin.simulate_training_trial(cfg, subj, scenario, "T01", "RTX", seed)
     table = torque_table(tr.data, tr.meta["sensors"], ("H", "R"))

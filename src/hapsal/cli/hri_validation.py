@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hapsal.cli import (
     CliError,
@@ -15,11 +16,14 @@ from hapsal.cli import (
     _sidecar_of,
 )
 
+if TYPE_CHECKING:
+    from hapsal.config_models import Io
+
 #: Sidecar keys a validation trial's task-metrics row needs.
 TRIAL_KEYS = ("subject", "trial", "scenario", "condition")
 
 
-def _validation_sidecar(path: str, io_cfg: dict | None, subject: str | None) -> dict:
+def _validation_sidecar(path: str, io_cfg: Io | None, subject: str | None) -> dict:
     """A validation trial's sidecar; with the subject's io (``--io-json`` /
     ``--import-spec``) its missing keys come from the import spec, as in the torque stage.
     A sidecar still lacking a key of :data:`TRIAL_KEYS` stops naming it."""
@@ -66,11 +70,11 @@ def cmd_task_metrics(args: argparse.Namespace) -> None:
     io_cfg = _raw_io(args)
     metas = [_validation_sidecar(s, io_cfg, args.subject) for _, s in pairs]
     trials = ((pd.read_parquet(p), m) for (p, _), m in zip(pairs, metas, strict=True))
-    write_csv(task_metrics_table(trials, cfg["task_threshold_frac"], metrics,
-                                 cfg["task_window"],
-                                 float(cfg["task_speed_filter_s"])), args.out)
+    write_csv(task_metrics_table(trials, cfg.task_threshold_frac, metrics,
+                                 cfg.task_window,
+                                 float(cfg.task_speed_filter_s)), args.out)
     inputs = [p for pair in pairs for p in pair] if args.torque else args.inputs
-    write_provenance(args.out, inputs, cfg, "task_metrics")
+    write_provenance(args.out, inputs, cfg.as_dict(), "task_metrics")
 
 
 def cmd_online_quality(args: argparse.Namespace) -> None:
@@ -82,7 +86,7 @@ def cmd_online_quality(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
     from hapsal.report.summarize import to_markdown
 
-    ctl = _section(args, "twin_hri")["controller"]
+    ctl = _section(args, "twin_hri").controller
     if len(args.truth) != len(args.inputs):
         raise CliError(f"--truth has {len(args.truth)} file(s) for {len(args.inputs)} trial(s). "
                        "Fix: give each trial's <trial>.truth.csv, in the order of --inputs.")
@@ -92,12 +96,12 @@ def cmd_online_quality(args: argparse.Namespace) -> None:
                            "pass raw trials of simulated subjects and their truth files.")
     trials = ((pd.read_parquet(p), pd.read_csv(t), _read_json(_sidecar_of(p)))
               for p, t in zip(args.inputs, args.truth, strict=True))
-    table, per_trial = online_quality_tables(trials, ctl["vote_window"], ctl["vote_hop"])
+    table, per_trial = online_quality_tables(trials, ctl.vote_window, ctl.vote_hop)
     write_csv(table, args.out)
     write_csv(per_trial, args.per_trial)
     Path(str(args.out).removesuffix(".csv") + ".md").write_text(to_markdown(table))
     for out in (args.out, args.per_trial):
-        write_provenance(out, [*args.inputs, *args.truth], ctl, "online_quality")
+        write_provenance(out, [*args.inputs, *args.truth], ctl.as_dict(), "online_quality")
 
 def cmd_handover_sensitivity(args: argparse.Namespace) -> None:
     """C3 / C3_oracle effect vs C1 with the hand-over forced at fixed times (ours)."""
@@ -110,19 +114,19 @@ def cmd_handover_sensitivity(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
 
     cfg = _section(args, "twin_hri")
-    hs = cfg["handover_sensitivity"]
+    hs = cfg.handover_sensitivity
     subjects = _subject_specs(args.subjects)
     online = None
     if args.model:
         with open(args.model, "rb") as fh:
             online = OnlineClassifier.from_bundle(pickle.load(fh), cfg)
-    table, trials = handover_sensitivity(cfg, subjects, hs["times_s"], hs["repetitions"],
-                                         online)
+    table, trials = handover_sensitivity(cfg, subjects, hs.times_s, hs.repetitions, online)
     write_csv(table, args.out)
     write_csv(trials, args.trials_out)
     figure_handover_sensitivity(table, trials, args.figure)
     for out in (args.out, args.trials_out):
-        write_provenance(out, [args.model] if args.model else [], cfg, "handover_sensitivity")
+        write_provenance(out, [args.model] if args.model else [], cfg.as_dict(),
+                         "handover_sensitivity")
 
 
 def cmd_deviations(args: argparse.Namespace) -> None:
@@ -133,13 +137,13 @@ def cmd_deviations(args: argparse.Namespace) -> None:
 
     cfg = _section(args, "twin_hri")
     trials = deviation_trials(cfg, _subject_specs(args.subjects),
-                              cfg["deviations"]["repetitions"], ("C1", "C2", "C3_oracle"),
+                              cfg.deviations.repetitions, ("C1", "C2", "C3_oracle"),
                               args.variants)
     table = deviation_summary(trials)  # computed before anything is written
     write_csv(table, args.out)
     write_csv(trials, args.trials_out)
     for out in (args.out, args.trials_out):
-        write_provenance(out, [], cfg, "deviations")
+        write_provenance(out, [], cfg.as_dict(), "deviations")
 
 
 def _subject_specs(specs) -> list[tuple[str, int]]:
@@ -164,7 +168,7 @@ def cmd_cohort_redraws(args: argparse.Namespace) -> None:
     cfg = _section(args, "twin_hri")
     with open(args.model, "rb") as fh:
         online = OnlineClassifier.from_bundle(pickle.load(fh), cfg)
-    per = cohort_redraws(cfg, _subject_specs(args.subjects), cfg["cohort_redraws"]["R"],
+    per = cohort_redraws(cfg, _subject_specs(args.subjects), cfg.cohort_redraws.R,
                          online, args.alpha)
     write_csv(per, args.out)
     summary = summarise_cohorts(per)

@@ -16,13 +16,16 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
 from hapsal.hri.task_metrics import trial_task_metrics
 from hapsal.statistics.task_performance import TASK_METRICS, task_statistics
-from hapsal.twin.hri.plans import section
 from hapsal.twin.hri.subject import simulate_subject
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["cohort_redraws", "summarise_cohorts", "SEED_STEP", "REDUCTIONS"]
 
@@ -35,17 +38,16 @@ REDUCTIONS = (("F_H_AVE", "C3", "C1"), ("F_H_AVE", "C3", "C2"), ("P_AVE", "C3", 
               ("P_AVE", "C3", "C2"))
 
 
-def cohort_redraws(cfg: dict, subjects: Sequence[tuple[str, int]], R: int, online_classifier,
+def cohort_redraws(cfg: TwinHri, subjects: Sequence[tuple[str, int]], R: int, online_classifier,
                    alpha: float = 0.05) -> pd.DataFrame:
     """One row per cohort r = 1..R x statement (``kind="statement"``, ``holds``) or
     reduction (``kind="reduction"``, ``value`` in %)."""
     from hapsal.report.comparison import HRI_STATEMENTS, _pair, statement_holds
 
-    cfg = section(cfg)
-    # strict: the schema gives both defaults, so the passed section holds them
-    window = cfg["task_window"]
-    filt = float(cfg["task_speed_filter_s"])
-    frac = float(cfg["task_threshold_frac"])
+    # strict: the schema gives all three defaults, so the passed section holds them
+    window = cfg.task_window
+    filt = float(cfg.task_speed_filter_s)
+    frac = float(cfg.task_threshold_frac)
     rows = []
     for r in range(1, int(R) + 1):
         tm = []

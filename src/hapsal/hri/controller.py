@@ -43,6 +43,7 @@ event times ``proactive_s`` / ``follower_s`` (seconds since the first sample).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -50,6 +51,9 @@ from hapsal.hri.admittance import AdmittanceFilter
 from hapsal.hri.apf import attractive_force
 from hapsal.hri.target import TargetEstimator
 from hapsal.hri.voting import VotingBuffer
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["ControllerParams", "RobotController", "POLICIES"]
 
@@ -80,24 +84,23 @@ class ControllerParams:
     dt: float = 1.0 / 125.0         # control period, s
 
     @classmethod
-    def from_config(cls, cfg: dict) -> ControllerParams:
-        """From the ``twin_hri`` section (``controller``, ``geometry``, ``sample_rate_hz``)."""
-        cfg = cfg.get("twin_hri", cfg)
-        ctl, geo = cfg["controller"], cfg["geometry"]
-        return cls(K_A=float(ctl["K_A"]), tau_A=float(ctl["tau_A"]), n=int(ctl["n"]),
-                   theta_thr=float(ctl["theta_thr"]),
+    def from_config(cls, cfg: TwinHri) -> ControllerParams:
+        """From the ``twin_hri`` model (``controller``, ``geometry``, ``sample_rate_hz``)."""
+        ctl, geo = cfg.controller, cfg.geometry
+        return cls(K_A=float(ctl.K_A), tau_A=float(ctl.tau_A), n=int(ctl.n),
+                   theta_thr=float(ctl.theta_thr),
                    # strict: the schema gives these four defaults, so the merged config
                    # (and what the rule passes) always holds them (issue 24)
-                   estimator_min_force_N=float(ctl["estimator_min_force_N"]),
-                   estimator_ray=str(ctl["estimator_ray"]),
-                   q_start=str(ctl["q_start"]),
-                   after_cp=str(ctl["after_cp"]),
-                   d_t=float(ctl["d_t"]), d_s=float(ctl["d_s"]), xi=float(ctl["xi"]),
-                   fatt_ramp_s=float(ctl["fatt_ramp_s"]), vote_window=int(ctl["vote_window"]),
-                   vote_hop=int(ctl["vote_hop"]),
-                   boundary_radius_m=float(geo["boundary_radius_m"]),
-                   base_xy=tuple(float(v) for v in geo["base_xy"]),
-                   dt=1.0 / float(cfg["sample_rate_hz"]))
+                   estimator_min_force_N=float(ctl.estimator_min_force_N),
+                   estimator_ray=str(ctl.estimator_ray),
+                   q_start=str(ctl.q_start),
+                   after_cp=str(ctl.after_cp),
+                   d_t=float(ctl.d_t), d_s=float(ctl.d_s), xi=float(ctl.xi),
+                   fatt_ramp_s=float(ctl.fatt_ramp_s), vote_window=int(ctl.vote_window),
+                   vote_hop=int(ctl.vote_hop),
+                   boundary_radius_m=float(geo.boundary_radius_m),
+                   base_xy=tuple(float(v) for v in geo.base_xy),
+                   dt=1.0 / float(cfg.sample_rate_hz))
 
 
 class RobotController:

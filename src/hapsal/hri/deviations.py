@@ -28,15 +28,20 @@ from __future__ import annotations
 import copy
 import logging
 from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
+from hapsal.config import typed
 from hapsal.hri.task_metrics import METRICS, trial_task_metrics
 from hapsal.twin.hri.loop import simulate_validation_trial
-from hapsal.twin.hri.plans import get, section, target_xy, validation_plan
+from hapsal.twin.hri.plans import target_xy, validation_plan
 from hapsal.twin.hri.subject import draw_subject
 from hapsal.twin.seeding import trial_seed
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["OLD_READINGS", "FIXES", "ALTERNATIVES", "VARIANT_LABELS", "WINDOWS",
            "deviation_variants", "deviation_trials", "deviation_summary"]
@@ -98,6 +103,7 @@ WINDOWS = ("trial_end", "target_reached", "speed")
 
 
 def _set(cfg: dict, dotted: str, value) -> None:
+    """Set the dotted key of a variant's ``twin_hri`` mapping (built before it is typed)."""
     *parents, leaf = dotted.split(".")
     node = cfg
     for k in parents:
@@ -105,9 +111,23 @@ def _set(cfg: dict, dotted: str, value) -> None:
     node[leaf] = copy.deepcopy(value)
 
 
-def deviation_variants(cfg: dict) -> dict[str, dict]:
-    """Variant name -> its full ``twin_hri`` section, in table order (module docstring)."""
-    base = section(cfg)
+def _read(cfg: TwinHri, dotted: str) -> Any:
+    """The value of a dotted key of the model, as configured (a sub-model as its mapping);
+    a key the rule did not pass is the :class:`hapsal.config.ConfigError` naming it."""
+    node: Any = cfg
+    for k in dotted.split("."):
+        node = getattr(node, k)
+    return node.as_dict() if hasattr(node, "as_dict") else node
+
+
+def deviation_variants(cfg: TwinHri) -> dict[str, TwinHri]:
+    """Variant name -> its full ``twin_hri`` model, in table order (module docstring).
+
+    Each variant is ``cfg``'s mapping with its reading(s) changed, typed again
+    (:func:`hapsal.config.typed`); every section a variant changes must have been passed."""
+    for key in (*OLD_READINGS, *(k for k, _ in ALTERNATIVES.values())):
+        _read(cfg, key.rpartition(".")[0])  # the sub-section a variant edits was passed
+    base = cfg.as_dict()
     old = copy.deepcopy(base)
     for key, value in OLD_READINGS.items():
         _set(old, key, value)
@@ -115,17 +135,18 @@ def deviation_variants(cfg: dict) -> dict[str, dict]:
     for name, keys in FIXES.items():
         variant = copy.deepcopy(old)
         for key in keys:
-            _set(variant, key, get(base, key))
+            _set(variant, key, _read(cfg, key))
         out[name] = variant
     out["new"] = copy.deepcopy(base)
     for name, (key, value) in ALTERNATIVES.items():
         variant = copy.deepcopy(base)
         _set(variant, key, value)
         out[name] = variant
-    return out
+    what = cfg.__pydantic_private__.get("_what", "config")
+    return {name: typed("twin_hri", variant, what) for name, variant in out.items()}
 
 
-def deviation_trials(cfg: dict, subjects: Sequence[tuple[str, int]], repetitions: int,
+def deviation_trials(cfg: TwinHri, subjects: Sequence[tuple[str, int]], repetitions: int,
                      conditions: Sequence[str],
                      variants: Sequence[str] | None = None) -> pd.DataFrame:
     """One row per variant x trial: ``variant, subject, scenario, condition, handover_s``
@@ -135,9 +156,8 @@ def deviation_trials(cfg: dict, subjects: Sequence[tuple[str, int]], repetitions
     The first ``repetitions`` trials of each scenario x condition of the validation plan
     run for each subject, with their plan seeds. ``variants``: a subset (default all).
     """
-    base = section(cfg)
-    frac, filt = float(base["task_threshold_frac"]), float(base["task_speed_filter_s"])
-    every = deviation_variants(base)
+    frac, filt = float(cfg.task_threshold_frac), float(cfg.task_speed_filter_s)
+    every = deviation_variants(cfg)
     unknown = sorted(set(variants or ()) - set(every))
     if unknown:
         raise ValueError(f"deviations: unknown variant(s) {', '.join(unknown)}; use any of "
@@ -162,7 +182,7 @@ def deviation_trials(cfg: dict, subjects: Sequence[tuple[str, int]], repetitions
     return pd.DataFrame(rows)
 
 
-def _trial_row(cfg: dict, sim, frac: float, filt: float) -> dict:
+def _trial_row(cfg: TwinHri, sim, frac: float, filt: float) -> dict:
     proactive = sim.meta["events"]["robot_proactive_s"]
     row = {"handover_s": proactive[0] if proactive else np.nan, "target_error_m": np.nan,
            "parked": bool(sim.meta["parked"])}

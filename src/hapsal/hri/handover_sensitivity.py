@@ -22,15 +22,18 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
 from hapsal.hri.task_metrics import trial_task_metrics
 from hapsal.twin.hri.loop import simulate_validation_trial
-from hapsal.twin.hri.plans import get, section
 from hapsal.twin.hri.subject import draw_subject
 from hapsal.twin.seeding import trial_seed
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["handover_sensitivity", "SEED_OFFSET"]
 
@@ -40,7 +43,7 @@ log = logging.getLogger(__name__)
 SEED_OFFSET = 5000
 
 
-def handover_sensitivity(cfg: dict, subjects: Sequence[tuple[str, int]],
+def handover_sensitivity(cfg: TwinHri, subjects: Sequence[tuple[str, int]],
                          times: Sequence[float], repetitions: int = 1,
                          online_classifier=None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """``(table, trials)``: the summary table (module docstring) and one row per trial.
@@ -48,12 +51,11 @@ def handover_sensitivity(cfg: dict, subjects: Sequence[tuple[str, int]],
     ``subjects``: (name, seed) pairs; ``times``: forced hand-over times [s];
     ``online_classifier``: the forest for the C3 rows (None: C3_oracle only).
     """
-    cfg = section(cfg)
-    # strict: the schema gives both defaults, so the passed section holds them
-    window = cfg["task_window"]
-    filt = float(cfg["task_speed_filter_s"])
-    frac = float(cfg["task_threshold_frac"])
-    scenarios = sorted(get(cfg, "validation.scenarios"))
+    # strict: the schema gives all three defaults, so the passed section holds them
+    window = cfg.task_window
+    filt = float(cfg.task_speed_filter_s)
+    frac = float(cfg.task_threshold_frac)
+    scenarios = sorted(cfg.validation.scenarios)
     conds = ["C3_oracle"] + (["C3"] if online_classifier is not None else [])
     runs = [("C1", None)] + [(c, t) for c in conds for t in [None, *map(float, times)]]
     rows = []

@@ -20,12 +20,16 @@ exact vote tie; :meth:`FastForest.agreement` measures it on a data set.
 from __future__ import annotations
 
 from collections.abc import Callable, Hashable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hapsal.hri.controller import ControllerParams
 from hapsal.hri.voting import VotingBuffer
 from hapsal.protocol import BEHAVIOUR_CODES
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["BEHAVIOUR_CODES", "label_code", "NumpyForest", "FastForest", "OnlineClassifier"]
 
@@ -201,7 +205,7 @@ class OnlineClassifier:
         self.voter = VotingBuffer(window, hop)
 
     @classmethod
-    def from_bundle(cls, bundle: dict, cfg: dict | None = None, backend: str = "onnx",
+    def from_bundle(cls, bundle: dict, cfg: TwinHri | None = None, backend: str = "onnx",
                     partners: tuple[str, str] = ("H", "R")) -> OnlineClassifier:
         """Build from a training bundle ``{"model", "features", "classes"}`` (cli train_eval).
 
@@ -209,7 +213,7 @@ class OnlineClassifier:
         mapped onto :func:`online_plane_features`' order.  ``backend``: ``"onnx"``
         (:class:`FastForest`) or ``"numpy"`` (:class:`NumpyForest`) for random forests; any
         other fitted estimator is wrapped with a one-row ``predict`` (slow).  The voting
-        window/hop come from ``cfg["controller"]`` (twin_hri section) when given.
+        window/hop come from ``cfg.controller`` (the ``twin_hri`` model) when given.
         """
         from hapsal.features.sets import plane_based_names
 
@@ -232,8 +236,8 @@ class OnlineClassifier:
         if cfg is None:  # by hand, no config: the controller's own defaults (3.2.2.1.1)
             window, hop = ControllerParams.vote_window, ControllerParams.vote_hop
         else:  # from a config: strict, vote_window/vote_hop are required by the schema
-            ctl = cfg.get("twin_hri", cfg)["controller"]
-            window, hop = ctl["vote_window"], ctl["vote_hop"]
+            ctl = cfg.controller
+            window, hop = ctl.vote_window, ctl.vote_hop
         return cls(fast, window=int(window), hop=int(hop), feature_index=index)
 
     def reset(self) -> None:

@@ -301,7 +301,7 @@ class Plan:
 def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
     """The :class:`Plan` of a validated config and its subject sheet."""
     from hapsal.features.sets import feature_set
-    from hapsal.twin.hri import training_plan, validation_plan
+    from hapsal.twin.hri.plans import training_order, validation_order
 
     cls_hhi = config["classification"]["hhi"]
     n_wpb = len(feature_set("WPB"))  # forward selection ranks WPB's features (MDI of WPB_rf)
@@ -310,6 +310,8 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
     default_key = rate_key(rate if rate else config["hhi"]["sample_rate_hz"])
     simulated = sh.subjects(sheet, "hhi", source="simulated")
     twin_hri = config["twin_hri"]
+    # the plans of the pHRI twin from the config mapping (the parse loads no typed model)
+    tr, va = twin_hri["training"], twin_hri["validation"]
     return Plan(
         # stages and validation.extra_conditions are optional without a schema default
         sheet=sheet, sheet_path=str(config["subjects"]), stages=config.get("stages", {}),
@@ -322,7 +324,11 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
         hhi_splits=hhi_splits(scenario, cls_hhi["repeated_splits"]),
         rate_runs=rate_runs(cls_hhi["rate_sensitivity_hz"], default_key),
         ablation_sets=list(cls_hhi["label_ablation_feature_sets"]) if simulated else [],
-        hri_train_plan=training_plan(twin_hri), hri_valid_plan=validation_plan(twin_hri),
+        hri_train_plan=training_order(tr["scenarios"], tr["repetitions"], tr["order_seed"],
+                                      tr.get("order")),
+        hri_valid_plan=validation_order(va["scenarios"], va["conditions"], va["repetitions"],
+                                        va["order_seed"], va.get("order"),
+                                        va.get("extra_conditions")),
         hri_extra_conditions=list(twin_hri["validation"].get("extra_conditions") or []),
         handover_n=int(twin_hri["handover_sensitivity"]["subjects"]),  # schema default 2
     )

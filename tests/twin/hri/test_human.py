@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from twin_data import hri_config
 
 from hapsal.config import load_workflow_config
 from hapsal.twin import hri
@@ -23,8 +24,9 @@ from hapsal.twin.hri.human import SimulatedHuman
 from hapsal.twin.hri.plans import target_xy
 from hapsal.twin.hri.subject import draw_subject
 
-CFG = load_workflow_config()["twin_hri"]
-FS = CFG["sample_rate_hz"]
+RAW = load_workflow_config()["twin_hri"]
+CFG = hri_config(RAW)
+FS = CFG.sample_rate_hz
 
 
 def _subject(cfg, seed, feedforward=None):
@@ -62,8 +64,9 @@ def test_human_pushes_less_in_the_second_after_the_hand_over(seed):
 
 def test_feed_forward_decays_faster_than_the_earlier_capped_model():
     subj = _subject(CFG, 3001, feedforward=30.0)
-    old_cfg = copy.deepcopy(CFG)
-    old_cfg["human"]["adaptation_lag"] = "accepted_plan"
+    old_raw = copy.deepcopy(RAW)
+    old_raw["human"]["adaptation_lag"] = "accepted_plan"
+    old_cfg = hri_config(old_raw)
     new, old = _run(CFG, subj, "oracle"), _run(old_cfg, subj, "oracle")
     drops = []
     for info in (new, old):
@@ -76,17 +79,17 @@ def test_feed_forward_decays_faster_than_the_earlier_capped_model():
 def test_integral_acts_only_near_the_target():
     dt = 1.0 / FS
     subj = _subject(CFG, 3001)
-    start = np.asarray(CFG["geometry"]["start"], float)
+    start = np.asarray(CFG.geometry.start, float)
     B = target_xy(CFG, "B")
     n = int(1.5 * FS)
     Q = np.tile(start, (n + 1, 1))                      # object held at the start (30 cm away)
     V = np.zeros((n + 1, 2))
     out = {}
     for ref in ("target", "plan"):
-        cfg = copy.deepcopy(CFG)
-        cfg["human"]["integral_zone_reference"] = ref
-        h = SimulatedHuman(cfg, subj, start, [B, B], None, 10.0, np.random.default_rng(0), n,
-                           dt, feedforward=0.0)
+        raw = copy.deepcopy(RAW)
+        raw["human"]["integral_zone_reference"] = ref
+        h = SimulatedHuman(hri_config(raw), subj, start, [B, B], None, 10.0,
+                           np.random.default_rng(0), n, dt, feedforward=0.0)
         for k in range(n):
             h.force(k, k * dt, Q, V, np.zeros(2))
         out[ref] = float(np.hypot(h.Ix, h.Iy))
@@ -108,7 +111,7 @@ def test_plan_starts_a_simple_reaction_after_the_start_and_a_visual_one_after_a_
     dt = 1.0 / FS
     subj = _subject(CFG, 3001)
     subj.update(start_reaction_s=0.2, visual_reaction_s=0.4)   # hand-picked, on the grid
-    start = np.asarray(CFG["geometry"]["start"], float)
+    start = np.asarray(CFG.geometry.start, float)
     B, F = target_xy(CFG, "B"), target_xy(CFG, "F")
     n = int(2.0 * FS)
     Q = np.tile(start, (n + 1, 1))
@@ -137,26 +140,27 @@ def test_start_reaction_is_drawn_last_so_the_other_draws_keep_their_values():
     from hapsal.twin.hri.human import HUMAN_PARAMS, draw_parameters
 
     assert HUMAN_PARAMS[-1] == "start_reaction_s"
-    cfg = copy.deepcopy(CFG)
-    p1 = draw_parameters(cfg, 3001)
-    cfg["human"]["start_reaction_s"] = {"mean": 0.5, "sd": 0.0, "min": 0.1, "max": 1.0}
-    p2 = draw_parameters(cfg, 3001)
+    raw = copy.deepcopy(RAW)
+    p1 = draw_parameters(hri_config(raw), 3001)
+    raw["human"]["start_reaction_s"] = {"mean": 0.5, "sd": 0.0, "min": 0.1, "max": 1.0}
+    p2 = draw_parameters(hri_config(raw), 3001)
     assert p2["start_reaction_s"] == 0.5
     assert {k: v for k, v in p1.items() if k != "start_reaction_s"} == \
         {k: v for k, v in p2.items() if k != "start_reaction_s"}
     # the configured distribution's clip holds
-    lo, hi = CFG["human"]["start_reaction_s"]["min"], CFG["human"]["start_reaction_s"]["max"]
+    lo, hi = CFG.human.start_reaction_s.min, CFG.human.start_reaction_s.max
     assert all(lo <= draw_parameters(CFG, s)["start_reaction_s"] <= hi for s in range(50))
 
 
 # ------------------------------------------------------------------------------------------
 # pHRI digital twin (Chapter 3): sanity of the dynamics, conditions, plans, determinism.
 
-CFG_2 = yaml.safe_load((Path(__file__).resolve().parents[3] / "config/sections/twin_hri.yaml")
-                     .read_text())["twin_hri"]
+CFG_2 = hri_config(yaml.safe_load(
+    (Path(__file__).resolve().parents[3] / "config/sections/twin_hri.yaml").read_text())[
+        "twin_hri"])
 
 
-B = np.array(CFG_2["geometry"]["targets"]["B"])
+B = np.array(CFG_2.geometry.targets.B)
 
 
 def _quiet_subject(seed=7):
@@ -169,8 +173,8 @@ def test_human_intrinsic_impedance_is_undelayed_voluntary_part_delayed():
     from hapsal.twin.hri.human import SimulatedHuman
 
     subj = _quiet_subject()
-    dt = 1.0 / CFG_2["sample_rate_hz"]
-    start = np.array(CFG_2["geometry"]["start"])
+    dt = 1.0 / CFG_2.sample_rate_hz
+    start = np.array(CFG_2.geometry.start)
     n = 200
 
     def human():

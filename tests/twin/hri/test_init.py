@@ -7,6 +7,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from twin_data import hri_config
 
 # ------------------------------------------------------------------------------------------
 # Stage functions called directly (issue 14, point 1): what each hapsal subcommand runs.
@@ -23,7 +24,7 @@ def _short_hri_cfg():
     cfg["training"]["order"] = ["TS1", "TS2"]
     cfg["validation"]["order"] = [["ES1", "C1"]]
     cfg["validation"]["extra_conditions"] = []
-    return cfg
+    return hri_config(cfg)
 
 
 def test_simulate_subject_hri_runs_the_plan_with_per_trial_seeds():

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from twin_data import hri_config
 
 from hapsal.hri.online import OnlineClassifier
 from hapsal.torque.summation import torque_table
@@ -31,14 +32,15 @@ def test_twin_hri_columns_are_the_canonical_raw_columns():
 # ------------------------------------------------------------------------------------------
 # pHRI digital twin (Chapter 3): sanity of the dynamics, conditions, plans, determinism.
 
-CFG = yaml.safe_load((Path(__file__).resolve().parents[3] / "config/sections/twin_hri.yaml")
+RAW = yaml.safe_load((Path(__file__).resolve().parents[3] / "config/sections/twin_hri.yaml")
                      .read_text())["twin_hri"]
+CFG = hri_config(RAW)
 
 
-B = np.array(CFG["geometry"]["targets"]["B"])
+B = np.array(CFG.geometry.targets.B)
 
 
-E = np.array(CFG["geometry"]["targets"]["E"])
+E = np.array(CFG.geometry.targets.E)
 
 
 SUBJ = hri.draw_subject(CFG, 7)
@@ -70,9 +72,9 @@ def test_c1_es1_human_reaches_b_and_parks():
     d = tr.data
     assert tuple(d.columns) == hri.DATA_COLUMNS
     assert tr.meta["parked"] and tr.meta["study"] == "hri" and tr.meta["condition"] == "C1"
-    tail = d[d.time >= d.time.iloc[-1] - CFG["park_wait_s"] + 0.02]
+    tail = d[d.time >= d.time.iloc[-1] - CFG.park_wait_s + 0.02]
     dist = np.hypot(tail.pos_x - B[0], tail.pos_y - B[1])
-    assert dist.max() < CFG["geometry"]["target_tolerance_m"]
+    assert dist.max() < CFG.geometry.target_tolerance_m
     assert (d.ctrl_mode == 0).all() and (d.ctrl_fatt_x == 0).all() and (d.ctrl_raw_pred == 0).all()
     assert list(tr.truth.behaviour) == ["WH"]
     # follower: V_REF is the admittance of the human force alone, so it points like F_H
@@ -103,16 +105,16 @@ def test_newton_euler_consistency_of_sensor_wrenches():
     F_H, tau_H = _object_frame(tr, "H")
     F_R, tau_R = _object_frame(tr, "R")
     F_SUM, tau_SUM = F_H + F_R, tau_H + tau_R
-    m = CFG["object"]["mass_kg"]
+    m = CFG.object.mass_kg
     # gravity is carried by the partners; xy net force is the (small) inertia m a
     assert F_SUM[:, 2].mean() == pytest.approx(m * 9.81, rel=0.01)
     assert np.abs(F_SUM[:, :2]).mean() < 0.2 * np.abs(F_H[:, :2]).mean()
     # tau_SUM = delta x m (a - g) = delta x F_SUM (up to sensor noise)
-    delta = np.array(CFG["object"]["com_offset_m"])
+    delta = np.array(CFG.object.com_offset_m)
     resid = tau_SUM - np.cross(delta, F_SUM)
     assert np.sqrt(np.mean(resid**2)) < 0.03
     # delta_x x weight: a constant torque about y, far above the noise
-    m_g_dx = CFG["object"]["mass_kg"] * 9.81 * delta[0]
+    m_g_dx = CFG.object.mass_kg * 9.81 * delta[0]
     assert tau_SUM[:, 1].mean() == pytest.approx(-m_g_dx, rel=0.05)
 
 
@@ -140,9 +142,9 @@ def test_training_truth_follows_table_3_1_intentions():
         (t_p,) = ev["robot_proactive_s"]              # exactly one hand-over, never back
         assert ev["robot_follower_s"] == [] and 0.3 < t_p < 2.0
         d = tr.data
-        k = int(round(t_p * CFG["sample_rate_hz"]))
+        k = int(round(t_p * CFG.sample_rate_hz))
         assert (d.ctrl_mode.iloc[:k] == 0).all() and (d.ctrl_mode.iloc[k:] == 1).all()
-        robot = np.array(CFG["geometry"]["targets"][CFG["training"]["scenarios"][sc]["robot"]])
+        robot = np.array(getattr(CFG.geometry.targets, CFG.training.scenarios[sc].robot))
         np.testing.assert_array_equal(d[["ctrl_target_x", "ctrl_target_y"]].iloc[k:].to_numpy(),
                                       np.broadcast_to(robot, (len(d) - k, 2)))
         assert tr.truth.t_start.iloc[0] == 0.0 and tr.truth.behaviour.iloc[0] == "WH"
@@ -161,13 +163,13 @@ def test_sidecar_events():
                        "target_reached_s", "parked_s"}
     assert ev["start_s"] == 0.0 and tr.meta["parked"]
     assert ev["robot_proactive_s"][0] < ev["target_switch_s"] < ev["target_reached_s"]
-    assert ev["parked_s"] == pytest.approx(ev["target_reached_s"] + CFG["park_wait_s"])
+    assert ev["parked_s"] == pytest.approx(ev["target_reached_s"] + CFG.park_wait_s)
     d = tr.data
-    dt = 1.0 / CFG["sample_rate_hz"]
+    dt = 1.0 / CFG.sample_rate_hz
     assert ev["parked_s"] == pytest.approx(d.time.iloc[-1] + dt)
-    F = np.array(CFG["geometry"]["targets"]["F"])
+    F = np.array(CFG.geometry.targets.F)
     dist = np.hypot(d.pos_x - F[0], d.pos_y - F[1]).to_numpy()
-    tol = CFG["geometry"]["target_tolerance_m"]
+    tol = CFG.geometry.target_tolerance_m
     k = int(round(ev["target_reached_s"] / dt))
     assert (dist[k:] < tol).all() and dist[k - 1] >= tol   # the stay that completed the wait
     c1 = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C1", "V01", "S07", seed=42)
@@ -175,11 +177,11 @@ def test_sidecar_events():
     assert ev1["robot_proactive_s"] == [] and ev1["target_switch_s"] is None
     c2 = hri.simulate_validation_trial(CFG, SUBJ, "ES3", "C2", "V02", "S07", seed=43)
     assert c2.meta["events"]["robot_proactive_s"] == [0.0]
-    capped = hri.simulate_validation_trial({**CFG, "max_duration_s": 1.0}, SUBJ, "ES1", "C1",
-                                           "V03", "S07", seed=42)
+    capped = hri.simulate_validation_trial(hri_config({**RAW, "max_duration_s": 1.0}), SUBJ,
+                                           "ES1", "C1", "V03", "S07", seed=42)
     ev = capped.meta["events"]
     assert not capped.meta["parked"] and ev["parked_s"] is None and ev["target_reached_s"] is None
-    assert len(capped.data) == CFG["sample_rate_hz"]
+    assert len(capped.data) == CFG.sample_rate_hz
 
 
 def test_c3_with_scripted_classifiers():
@@ -192,7 +194,7 @@ def test_c3_with_scripted_classifiers():
     assert (d.ctrl_raw_pred.iloc[:k + 1] == 0).all() and (d.ctrl_raw_pred.iloc[k + 1:] == 1).all()
     assert (d.ctrl_proc_pred.iloc[k + 20] == 1) and (d.ctrl_proc_pred.iloc[k + 19] == 0)
     tgt = d[["ctrl_target_x", "ctrl_target_y"]].iloc[k].to_numpy()
-    assert np.hypot(*tgt) == pytest.approx(CFG["geometry"]["boundary_radius_m"])
+    assert np.hypot(*tgt) == pytest.approx(CFG.geometry.boundary_radius_m)
     assert np.hypot(*(tgt - B)) < 0.06
     cd = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C3", "V04", "S07", seed=14,
                                        online_classifier=OnlineClassifier(_Const("CD")))
@@ -202,7 +204,7 @@ def test_c3_with_scripted_classifiers():
     assert len(ups) >= 2 and len(downs) >= 1          # CD -> follower -> re-estimated
     j = int(downs[0]) + 1
     assert cd.data.ctrl_proc_pred.iloc[j] == 2 and cd.data.ctrl_proc_pred.iloc[j + 1] == 0
-    ramp = int(round(CFG["controller"]["fatt_ramp_s"] * CFG["sample_rate_hz"]))
+    ramp = int(round(CFG.controller.fatt_ramp_s * CFG.sample_rate_hz))
     fatt = np.hypot(cd.data.ctrl_fatt_x, cd.data.ctrl_fatt_y).to_numpy()
     assert fatt[j + ramp + 1] == 0.0 and fatt[j] > 0.0
     cp = hri.simulate_validation_trial(CFG, SUBJ, "ES1", "C3", "V05", "S07", seed=14,
@@ -239,7 +241,7 @@ def test_human_effort_drops_when_the_robot_helps():
     helped = hri.simulate_validation_trial(CFG, subj, "ES1", "C3", "V", "S", seed=99,
                                            online_classifier=OnlineClassifier(_Const("WH")))
     passive = hri.simulate_validation_trial(CFG, subj, "ES1", "C1", "V", "S", seed=99)
-    k = int(round(helped.meta["events"]["robot_proactive_s"][0] * CFG["sample_rate_hz"]))
+    k = int(round(helped.meta["events"]["robot_proactive_s"][0] * CFG.sample_rate_hz))
     w = slice(k + 12, k + 125)                            # 0.1 s to 1.0 s after it
     f_help, f_pass = (np.hypot(*_object_frame(tr, "H")[0][w, :2].T).mean()
                       for tr in (helped, passive))
@@ -252,13 +254,13 @@ def test_object_frame_wrench_is_independent_of_the_sensor_mounting():
     torque stage applies R. A transposed rotation on either side breaks this."""
     import copy
 
-    cfg = copy.deepcopy(CFG)
+    cfg = copy.deepcopy(RAW)
     rz90 = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]
     rzx = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
     cfg["sensors"]["H"]["rotation_sensor_to_object"] = rz90
     cfg["sensors"]["R"]["rotation_sensor_to_object"] = rzx
     a = hri.simulate_training_trial(CFG, SUBJ, "TS9", "T01", "S07", seed=13)
-    b = hri.simulate_training_trial(cfg, SUBJ, "TS9", "T01", "S07", seed=13)
+    b = hri.simulate_training_trial(hri_config(cfg), SUBJ, "TS9", "T01", "S07", seed=13)
     assert b.meta["sensors"]["H"]["rotation_sensor_to_object"] == rz90
     assert not np.allclose(a.data["H_Fx"], b.data["H_Fx"])
     for K in "HR":

@@ -53,11 +53,15 @@ Sources and reasons of every parameter: ``config/sections/twin_hri.yaml`` (``hum
 from __future__ import annotations
 
 from bisect import bisect_left
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hapsal.twin.hri.plans import get, section
+from hapsal.twin.hri.plans import or_default
 from hapsal.twin.minjerk import mj_scalar, mj_shape
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["draw_parameters", "SimulatedHuman", "HUMAN_PARAMS"]
 
@@ -74,17 +78,16 @@ _S_LIST = _S_GRID.tolist()
 _V_PEAK = 1.875          # max of d sigma / d s for the minimum-jerk shape (at s = 0.5)
 
 
-def draw_parameters(cfg: dict, seed: int) -> dict:
+def draw_parameters(cfg: TwinHri, seed: int) -> dict:
     """Per-subject human parameters: normal(mean, sd) clipped to [min, max] (``human.*``)."""
-    cfg = section(cfg)
     rng = np.random.default_rng(seed)
-    hum = get(cfg, "human")
+    hum = cfg.human
     out = {}
     for name in HUMAN_PARAMS:
-        spec = hum[name]  # {mean, sd[, min, max]}: the schema's `dist`
-        v = float(rng.normal(spec["mean"], spec["sd"]))
+        spec = getattr(hum, name)  # {mean, sd[, min, max]}: the schema's `dist`
+        v = float(rng.normal(spec.mean, spec.sd))
         # min/max are optional bounds without a schema default (MISSING): absent = unbounded
-        out[name] = float(np.clip(v, spec.get("min", -np.inf), spec.get("max", np.inf)))
+        out[name] = float(np.clip(v, or_default(spec.min, -np.inf), or_default(spec.max, np.inf)))
     out["seed"] = int(seed)
     return out
 
@@ -120,9 +123,9 @@ class SimulatedHuman:
     ``feedforward``: ``c_hat`` at the start of the trial [N s/m] (learnt in familiarisation).
     """
 
-    def __init__(self, cfg, subj, start, targets, switch_progress, switch_timeout, rng, n_max,
-                 dt, feedforward: float) -> None:
-        hum = cfg["human"]
+    def __init__(self, cfg: TwinHri, subj, start, targets, switch_progress, switch_timeout,
+                 rng, n_max, dt, feedforward: float) -> None:
+        hum = cfg.human
         self.K = subj["stiffness_N_m"]
         self.B = subj["damping_Ns_m"]
         self.m_arm = subj["arm_mass_kg"]
@@ -134,20 +137,20 @@ class SimulatedHuman:
         self.react = subj["visual_reaction_s"]         # reaction to a new target on the screen
         self.vmean = subj["mean_speed_m_s"]
         self.c_hat = float(feedforward)
-        self.gamma = float(hum["adaptation_rate_Ns_m_s"])
-        self.g_free = float(hum["gate_free_m"])
-        self.g_stall = float(hum["gate_stall_m"])
-        self.izone = float(hum["integral_zone_m"])
+        self.gamma = float(hum.adaptation_rate_Ns_m_s)
+        self.g_free = float(hum.gate_free_m)
+        self.g_stall = float(hum.gate_stall_m)
+        self.izone = float(hum.integral_zone_m)
         # strict: the schema's defaults fill both in the merged config (issue 24)
-        self.lag_ref = str(hum["adaptation_lag"])
-        self.izone_ref = str(hum["integral_zone_reference"])
+        self.lag_ref = str(hum.adaptation_lag)
+        self.izone_ref = str(hum.integral_zone_reference)
         if self.lag_ref not in ("nominal_plan", "accepted_plan") or self.izone_ref not in (
                 "target", "plan"):
             raise ValueError("config/sections/twin_hri.yaml: twin_hri.human.adaptation_lag "
                              f"({self.lag_ref!r}) must be nominal_plan|accepted_plan and "
                              f"integral_zone_reference ({self.izone_ref!r}) target|plan. Fix: "
                              "use one of those values.")
-        self.Tmin = float(hum["min_move_time_s"])
+        self.Tmin = float(hum.min_move_time_s)
         self.I_lim = 0.5 * self.Fmax / self.Ki
         self.start = start
         self.targets = targets
@@ -159,7 +162,7 @@ class SimulatedHuman:
         self.planned = False
         self.s = self.s_own = 0.0
         self.Ix = self.Iy = 0.0
-        tau_n = float(hum["noise_tau_s"])
+        tau_n = float(hum.noise_tau_s)
         self.noise_F = ou_noise(rng, n_max, 3, subj["force_noise_N"], tau_n, dt)
         self.noise_T = ou_noise(rng, n_max, 3, subj["wrist_torque_noise_Nm"], tau_n, dt)
         self.Fz = subj["vertical_force_N"]

@@ -35,6 +35,7 @@ sample, ``ctrl_fatt_*`` the (scaled) ``F_ATT`` used, ``ctrl_mode`` 0 follower / 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -42,8 +43,11 @@ import pandas as pd
 from hapsal.hri.controller import ControllerParams, RobotController
 from hapsal.io.schema import CANONICAL_UNITS, required_columns
 from hapsal.twin.hri.human import SimulatedHuman
-from hapsal.twin.hri.plans import get, section, target_xy
+from hapsal.twin.hri.plans import or_default, target_xy
 from hapsal.twin.hri.plant import Plant
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["SimulatedHriTrial", "simulate_training_trial", "simulate_validation_trial",
            "behaviour_segments", "DATA_COLUMNS", "CONDITIONS"]
@@ -73,11 +77,11 @@ class SimulatedHriTrial:
 class _Truth:
     """Per-sample ground truth from the partners' intentions (module docstring)."""
 
-    def __init__(self, cfg: dict) -> None:
-        tr = cfg["truth"]
-        self.same_tol = float(tr["same_target_tol_m"])
-        self.line_tol = float(tr["same_line_tol_rad"])
-        self.d_t = float(cfg["controller"]["d_t"])
+    def __init__(self, cfg: TwinHri) -> None:
+        tr = cfg.truth
+        self.same_tol = float(tr.same_target_tol_m)
+        self.line_tol = float(tr.same_line_tol_rad)
+        self.d_t = float(cfg.controller.d_t)
         self.in_well = False
         self._tgt = None
 
@@ -119,24 +123,24 @@ def behaviour_segments(time: np.ndarray, codes: np.ndarray, dt: float) -> pd.Dat
                          "behaviour": [names[int(c)] for c in codes[starts]]})
 
 
-def _simulate(cfg, subj, human_names, switch_progress, policy, robot_target, seed,
+def _simulate(cfg: TwinHri, subj, human_names, switch_progress, policy, robot_target, seed,
               online_classifier=None, forced_handover_s=None):
     """Time-stepping loop shared by training and validation trials (module docstring)."""
-    fs = float(cfg["sample_rate_hz"])
+    fs = float(cfg.sample_rate_hz)
     dt = 1.0 / fs
-    n_max = int(round(float(cfg["max_duration_s"]) * fs))
-    geo = cfg["geometry"]
-    start = np.asarray(geo["start"], float)
-    z0 = float(geo["height_m"])
-    tol = float(geo["target_tolerance_m"])
-    n_wait = int(round(float(cfg["park_wait_s"]) * fs))
+    n_max = int(round(float(cfg.max_duration_s) * fs))
+    geo = cfg.geometry
+    start = np.asarray(geo.start, float)
+    z0 = float(geo.height_m)
+    tol = float(geo.target_tolerance_m)
+    n_wait = int(round(float(cfg.park_wait_s) * fs))
     rng = np.random.default_rng(seed)
 
     htargets = [target_xy(cfg, h) for h in human_names]
-    timeout = float(cfg["switch_timeout_s"])  # required by the schema (twin_hri)
+    timeout = float(cfg.switch_timeout_s)  # required by the schema (twin_hri)
     # a subject record, not config: the familiarisation trial learns feedforward_Ns_m, and
     # before it (the familiarisation trial itself) the config's prior is the estimate
-    c0 = subj.get("feedforward_Ns_m", float(cfg["human"]["feedforward_prior_Ns_m"]))
+    c0 = subj.get("feedforward_Ns_m", float(cfg.human.feedforward_prior_Ns_m))
     human = SimulatedHuman(cfg, subj, start, htargets, switch_progress, timeout, rng, n_max, dt,
                            c0)
     plant = Plant(cfg, rng, n_max)
@@ -233,11 +237,11 @@ def _logged_events(ctrl, human, n: int, n_wait: int, dt: float, parked: bool) ->
     }
 
 
-def _meta(cfg, subject, trial_id, scenario, condition, seed, info, extra) -> dict:
-    sens = cfg["sensors"]
+def _meta(cfg: TwinHri, subject, trial_id, scenario, condition, seed, info, extra) -> dict:
+    sens, geo = cfg.sensors, cfg.geometry
     return {
         "study": "hri", "subject": subject, "trial": trial_id, "scenario": scenario,
-        "condition": condition, "sample_rate_hz": float(cfg["sample_rate_hz"]),
+        "condition": condition, "sample_rate_hz": float(cfg.sample_rate_hz),
         "units": dict(_UNITS),
         "frames": {
             "world": "robot base frame: x, y horizontal, z up (origin at the robot base)",
@@ -246,25 +250,27 @@ def _meta(cfg, subject, trial_id, scenario, condition, seed, info, extra) -> dic
             "sensor_sign": "force/torque the handle applies to the object, torque about the "
                            "sensor origin, sensor frame",
         },
-        "sensors": {p: {"position_m": list(map(float, sens[p]["position_m"])),
-                        "rotation_sensor_to_object": [list(map(float, r)) for r in
-                                                      sens[p]["rotation_sensor_to_object"]]}
+        "sensors": {p: {"position_m": list(map(float, getattr(sens, p).position_m)),
+                        "rotation_sensor_to_object": [
+                            list(map(float, r))
+                            for r in getattr(sens, p).rotation_sensor_to_object]}
                     for p in ("H", "R")},
         "ctrl_codes": {"ctrl_mode": {"0": "follower", "1": "proactive"},
                        "ctrl_pred": {"0": "None", "1": "WH", "2": "CD", "3": "CP"}},
-        "geometry": {"start": list(map(float, cfg["geometry"]["start"])),
+        # the targets as configured, in the config's order (written out)
+        "geometry": {"start": list(map(float, geo.start)),
                      "targets": {k: list(map(float, v))
-                                 for k, v in cfg["geometry"]["targets"].items()},
-                     "boundary_radius_m": float(cfg["geometry"]["boundary_radius_m"]),
-                     "target_tolerance_m": float(cfg["geometry"]["target_tolerance_m"])},
-        "park_wait_s": float(cfg["park_wait_s"]),
+                                 for k, v in geo.targets.as_dict().items()},
+                     "boundary_radius_m": float(geo.boundary_radius_m),
+                     "target_tolerance_m": float(geo.target_tolerance_m)},
+        "park_wait_s": float(cfg.park_wait_s),
         "events": info["events"],
         "parked": bool(info["parked"]), "duration_s": float(info["duration_s"]),
         "source": "simulated", "seed": int(seed), **extra,
     }
 
 
-def familiarisation_feedforward(cfg: dict, subj: dict, seed: int) -> float:
+def familiarisation_feedforward(cfg: TwinHri, subj: dict, seed: int) -> float:
     """Feed-forward ``c_hat`` [N s/m] a subject takes from the familiarisation trial (3.2.1.2:
     "one manipulation trial involving harmonious collaboration (WH) with the robot").
 
@@ -272,32 +278,30 @@ def familiarisation_feedforward(cfg: dict, subj: dict, seed: int) -> float:
     from ``human.feedforward_prior_Ns_m``; what it teaches
     (:meth:`~hapsal.twin.hri.human.SimulatedHuman.learnt_feedforward`) starts every later trial.
     """
-    cfg = section(cfg)
-    fam = get(cfg, "training.familiarisation")
+    fam = cfg.training.familiarisation
     subj = {k: v for k, v in subj.items() if k != "feedforward_Ns_m"}
-    _, _, info = _simulate(cfg, subj, list(fam["human"]), None, "assigned", fam["robot"], seed)
+    _, _, info = _simulate(cfg, subj, list(fam.human), None, "assigned", fam.robot, seed)
     return float(info["feedforward_learnt"])
 
 
-def simulate_training_trial(cfg: dict, subj: dict, scenario: str, trial_id: str,
+def simulate_training_trial(cfg: TwinHri, subj: dict, scenario: str, trial_id: str,
                             subject: str, seed: int) -> SimulatedHriTrial:
     """One training trial (3.2.1.1, Table 3.1) in the online flow of Fig. 3.2: the robot starts
     as a follower, turns proactive toward its assigned target once the human force direction
     settles (``Q_START`` = position then) and keeps it; the human pursues its own targets."""
-    cfg = section(cfg)
-    scen = get(cfg, "training.scenarios")
+    scen = cfg.training.scenarios
     if scenario not in scen:
         raise ValueError(f"config/sections/twin_hri.yaml: twin_hri.training.scenarios has no "
                          f"{scenario!r}; use one of {sorted(scen)}")
     sc = scen[scenario]
-    data, truth, info = _simulate(cfg, subj, list(sc["human"]), sc.get("switch_progress"),
-                                  "assigned", sc["robot"], seed)
+    data, truth, info = _simulate(cfg, subj, list(sc.human), or_default(sc.switch_progress),
+                                  "assigned", sc.robot, seed)
     meta = _meta(cfg, subject, trial_id, scenario, "training", seed, info,
-                 {"robot_target": sc["robot"], "human_targets": list(sc["human"])})
+                 {"robot_target": sc.robot, "human_targets": list(sc.human)})
     return SimulatedHriTrial(data, meta, truth)
 
 
-def simulate_validation_trial(cfg: dict, subj: dict, scenario: str, condition: str,
+def simulate_validation_trial(cfg: TwinHri, subj: dict, scenario: str, condition: str,
                               trial_id: str, subject: str, seed: int,
                               online_classifier=None,
                               forced_handover_s: float | None = None) -> SimulatedHriTrial:
@@ -308,8 +312,7 @@ def simulate_validation_trial(cfg: dict, subj: dict, scenario: str, condition: s
     ``forced_handover_s`` (ours, C3/C3_oracle only; the hand-over sensitivity analysis): the
     first hand-over happens at that time toward the human's initial target instead of by
     the estimator (later re-estimates after a CD use the estimator)."""
-    cfg = section(cfg)
-    scen = get(cfg, "validation.scenarios")
+    scen = cfg.validation.scenarios
     if scenario not in scen:
         raise ValueError(f"config/sections/twin_hri.yaml: twin_hri.validation.scenarios has no "
                          f"{scenario!r}; use one of {sorted(scen)}")
@@ -320,15 +323,15 @@ def simulate_validation_trial(cfg: dict, subj: dict, scenario: str, condition: s
         raise ValueError("simulate_validation_trial: condition C3 needs online_classifier "
                          "(hapsal.hri.online.OnlineClassifier of the trained forest)")
     sc = scen[scenario]
-    c2 = get(cfg, "validation.c2_robot_target") if condition == "C2" else None
+    c2 = cfg.validation.c2_robot_target if condition == "C2" else None
     if forced_handover_s is not None and condition not in ("C3", "C3_oracle"):
         raise ValueError(f"simulate_validation_trial: forced_handover_s is for C3/C3_oracle, "
                          f"not {condition}")
-    data, truth, info = _simulate(cfg, subj, list(sc["human"]), sc.get("switch_progress"),
+    data, truth, info = _simulate(cfg, subj, list(sc.human), or_default(sc.switch_progress),
                                   CONDITIONS[condition], c2, seed,
                                   online_classifier if condition == "C3" else None,
                                   forced_handover_s)
-    extra = {"human_targets": list(sc["human"])}
+    extra = {"human_targets": list(sc.human)}
     if c2 is not None:
         extra["robot_target"] = c2
     meta = _meta(cfg, subject, trial_id, scenario, condition, seed, info, extra)

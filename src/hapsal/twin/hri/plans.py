@@ -2,65 +2,66 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hapsal.config import config_value, section_from_file
+from hapsal.config import section_from_file, typed
 from hapsal.protocol import PAPER_CONDITIONS
 
-__all__ = ["load_config", "section", "get", "target_xy", "training_plan", "validation_plan",
-           "PAPER_CONDITIONS"]
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
+
+__all__ = ["load_config", "target_xy", "training_plan", "validation_plan", "training_order",
+           "validation_order", "PAPER_CONDITIONS"]
 
 
-def load_config(path: str | Path) -> dict:
+def load_config(path: str | Path) -> TwinHri:
     """The ``twin_hri`` section of the YAML file ``path`` (e.g. config/sections/twin_hri.yaml),
     validated against ``workflow/schemas/sections/twin_hri.schema.yaml``
-    (:func:`hapsal.config.validate_section`, which also fills the schema's defaults).
+    (:func:`hapsal.config.validate_section`, which also fills the schema's defaults), as the
+    typed model :class:`~hapsal.config_models.TwinHri` the twin's functions take.
 
     A boundary, as the CLI's ``--params-json`` / ``--config`` is: the twin's functions take
-    the section it returns and do not check it again."""
-    return section_from_file(path, "twin_hri")
+    the model it returns and do not check it again."""
+    return typed("twin_hri", section_from_file(path, "twin_hri"), str(path))
 
 
-def section(cfg: dict) -> dict:
-    """The ``twin_hri`` section of a full config, or the section itself.
+def or_default(value: Any, default: Any = None) -> Any:
+    """An optional config field without a schema default: ``default`` when absent."""
+    from pydantic import MISSING
 
-    The section is taken as *validated*: the boundary checked it once (the CLI, the
-    Snakefile, :func:`load_config`, or :func:`hapsal.config.validate_section` for a dict
-    built by hand), so the twin's entry points do not check it again. Types, ranges,
-    required keys and defaults are the schema's; what it cannot state is checked where used."""
-    if not isinstance(cfg, dict):
-        raise ValueError("twin_hri: config must be a mapping (config/sections/twin_hri.yaml)")
-    return cfg["twin_hri"] if "twin_hri" in cfg else cfg
+    return default if value is MISSING else value
 
 
-def get(cfg: dict, path: str):
-    """Dotted lookup in the section with a one-line error naming the missing key."""
-    return config_value(cfg, path, "twin_hri")
-
-
-def target_xy(cfg: dict, name: str) -> np.ndarray:
+def target_xy(cfg: TwinHri, name: str) -> np.ndarray:
     """xy of a named target of ``geometry.targets``."""
-    targets = get(cfg, "geometry.targets")
+    targets = dict(cfg.geometry.targets)
     if name not in targets:
         raise ValueError(f"config/sections/twin_hri.yaml: twin_hri.geometry.targets has no "
                          f"target {name!r}; use one of {sorted(targets)}")
     return np.asarray(targets[name], float)
 
 
-def training_plan(cfg: dict) -> list[tuple[str, str]]:
-    """32 training trials (TS1..TS16 x 2, 3.2.1.2): one fixed randomised order for everyone.
+def training_plan(cfg: TwinHri) -> list[tuple[str, str]]:
+    """32 training trials (TS1..TS16 x 2, 3.2.1.2): one fixed randomised order for everyone
+    (:func:`training_order` of ``training``)."""
+    tr = cfg.training
+    return training_order(list(tr.scenarios), tr.repetitions, tr.order_seed, or_default(tr.order))
 
-    Four sessions of 8; ``training.order`` (explicit list) wins over ``training.order_seed``.
+
+def training_order(scenarios: Sequence[str], repetitions: int, order_seed: int,
+                   order: Sequence[str] | None = None) -> list[tuple[str, str]]:
+    """The training plan from ``training``'s values (the Snakefile's plan reads them from
+    the config mapping): four sessions of 8; ``order`` (explicit list) wins over
+    ``order_seed``, which permutes ``scenarios`` (in the config's order) x ``repetitions``.
     """
-    cfg = section(cfg)
-    tr = get(cfg, "training")
-    names = list(get(cfg, "training.scenarios"))
-    order = tr.get("order")
+    names = list(scenarios)
     if order is None:
-        rng = np.random.default_rng(int(tr["order_seed"]))
-        order = [names[i] for i in rng.permutation(len(names) * int(tr["repetitions"]))
+        rng = np.random.default_rng(int(order_seed))
+        order = [names[i] for i in rng.permutation(len(names) * int(repetitions))
                  % len(names)]
     bad = [s for s in order if s not in names]
     if bad:
@@ -77,24 +78,32 @@ def _shuffled(combos: list, seed: int, repetitions: int) -> list:
     return order
 
 
-def validation_plan(cfg: dict) -> list[tuple[str, str, str]]:
-    """Validation trials (3.2.2): ES1-3 x C1-3 x 2 in two sessions (each a fixed shuffle),
-    then the trials of ``validation.extra_conditions`` (ours, e.g. ``C3_oracle``; scenarios x
-    repetitions, shuffled with ``order_seed + 1``) so the paper's 18 trials keep their order."""
-    cfg = section(cfg)
-    va = get(cfg, "validation")
-    scen = list(get(cfg, "validation.scenarios"))
-    combos = [(s, c) for s in scen for c in va["conditions"]]
-    order = va.get("order")
+def validation_plan(cfg: TwinHri) -> list[tuple[str, str, str]]:
+    """Validation trials (3.2.2; :func:`validation_order` of ``validation``)."""
+    va = cfg.validation
+    return validation_order(list(va.scenarios), va.conditions, va.repetitions, va.order_seed,
+                            or_default(va.order), or_default(va.extra_conditions))
+
+
+def validation_order(scenarios: Sequence[str], conditions: Sequence[str], repetitions: int,
+                     order_seed: int, order: Sequence[Sequence[str]] | None = None,
+                     extra_conditions: Sequence[str] | None = None
+                     ) -> list[tuple[str, str, str]]:
+    """Validation trials (3.2.2) from ``validation``'s values: ES1-3 x C1-3 x 2 in two
+    sessions (each a fixed shuffle), then the trials of ``extra_conditions`` (ours, e.g.
+    ``C3_oracle``; scenarios x repetitions, shuffled with ``order_seed + 1``) so the paper's
+    18 trials keep their order."""
+    scen = list(scenarios)
+    combos = [(s, c) for s in scen for c in conditions]
     if order is None:
-        order = _shuffled(combos, int(va["order_seed"]), int(va["repetitions"]))
+        order = _shuffled(combos, int(order_seed), int(repetitions))
     order = [tuple(o) for o in order]
     bad = [o for o in order if o not in combos]
     if bad:
         raise ValueError(f"config/sections/twin_hri.yaml: twin_hri.validation.order has unknown "
                          f"(scenario, condition) pairs {bad}")
-    extra = list(va.get("extra_conditions") or [])
+    extra = list(extra_conditions or [])
     if extra:
-        order += _shuffled([(s, c) for s in scen for c in extra], int(va["order_seed"]) + 1,
-                           int(va["repetitions"]))
+        order += _shuffled([(s, c) for s in scen for c in extra], int(order_seed) + 1,
+                           int(repetitions))
     return [(f"V{i + 1:02d}", s, c) for i, (s, c) in enumerate(order)]

@@ -16,9 +16,15 @@ logs ``R_K^T F_K`` and ``R_K^T tau_m_K`` plus white noise, so the torque stage
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from hapsal.hri.admittance import FirstOrderLag
+from hapsal.twin.hri.plans import or_default
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["Plant", "G"]
 
@@ -26,26 +32,27 @@ G = 9.81
 
 
 class Plant:
-    """Motion controller + box + sensors of one trial (``twin_hri`` section)."""
+    """Motion controller + box + sensors of one trial (the ``twin_hri`` model)."""
 
-    def __init__(self, cfg: dict, rng: np.random.Generator, n_max: int) -> None:
-        obj, sens = cfg["object"], cfg["sensors"]
-        self.dt = 1.0 / float(cfg["sample_rate_hz"])
-        self.m = float(obj["mass_kg"])
-        self.c = float(obj["damping_Ns_m"])  # schema default 0.0 fills the config
+    def __init__(self, cfg: TwinHri, rng: np.random.Generator, n_max: int) -> None:
+        obj, sens = cfg.object, cfg.sensors
+        self.dt = 1.0 / float(cfg.sample_rate_hz)
+        self.m = float(obj.mass_kg)
+        self.c = float(obj.damping_Ns_m)  # schema default 0.0 fills the config
         # optional without a schema default (MISSING): absent = COM at the object's origin
-        self.delta = np.asarray(obj.get("com_offset_m", [0.0, 0.0, 0.0]), float)
-        self.r = {k: np.asarray(sens[k]["position_m"], float) for k in "HR"}
-        self.rot = {k: np.asarray(sens[k]["rotation_sensor_to_object"], float) for k in "HR"}
+        self.delta = np.asarray(or_default(obj.com_offset_m, [0.0, 0.0, 0.0]), float)
+        self.r = {k: np.asarray(getattr(sens, k).position_m, float) for k in "HR"}
+        self.rot = {k: np.asarray(getattr(sens, k).rotation_sensor_to_object, float)
+                    for k in "HR"}
         for k, Rm in self.rot.items():
             if Rm.shape != (3, 3) or not np.allclose(Rm @ Rm.T, np.eye(3), atol=1e-9):
                 raise ValueError(f"config/sections/twin_hri.yaml: twin_hri.sensors.{k}."
                                  "rotation_sensor_to_object must be a 3x3 rotation matrix")
-        sn_F, sn_T = float(sens["noise_force_N"]), float(sens["noise_torque_Nm"])
+        sn_F, sn_T = float(sens.noise_force_N), float(sens.noise_torque_Nm)
         # (n, 4, 3): noise of F_H, tau_mH, F_R, tau_mR
         sd = np.array([sn_F, sn_T, sn_F, sn_T])[:, None]
         self.noise = rng.standard_normal((n_max, 4, 3)) * sd
-        self.lag = FirstOrderLag(1.0, float(cfg["controller"]["motion_tau_s"]), self.dt, dim=2)
+        self.lag = FirstOrderLag(1.0, float(cfg.controller.motion_tau_s), self.dt, dim=2)
 
     def velocity_step(self, vref: np.ndarray) -> np.ndarray:
         """Velocity at the end of this period for the command ``vref`` held over it."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING
 
 from hapsal.twin.hri.human import draw_parameters
 from hapsal.twin.hri.loop import (
@@ -13,8 +14,11 @@ from hapsal.twin.hri.loop import (
     simulate_training_trial,
     simulate_validation_trial,
 )
-from hapsal.twin.hri.plans import section, training_plan, validation_plan
+from hapsal.twin.hri.plans import training_plan, validation_plan
 from hapsal.twin.seeding import trial_seed
+
+if TYPE_CHECKING:
+    from hapsal.config_models import TwinHri
 
 __all__ = ["draw_subject", "simulate_subject", "trial_seed", "FAMILIARISATION_TRIAL"]
 
@@ -25,19 +29,18 @@ log = logging.getLogger(__name__)
 FAMILIARISATION_TRIAL = 999
 
 
-def draw_subject(cfg: dict, seed: int,
+def draw_subject(cfg: TwinHri, seed: int,
                  trial_seed: Callable[[int, int], int] = trial_seed) -> dict:
     """Per-subject human parameters (``human.*`` draws from ``seed``) and the feed-forward
     ``feedforward_Ns_m`` learnt in the familiarisation WH trial (3.2.1.2), simulated with the
     deterministic trial seed ``trial_seed(seed, FAMILIARISATION_TRIAL)``."""
-    cfg = section(cfg)
     subj = draw_parameters(cfg, seed)
     subj["feedforward_Ns_m"] = familiarisation_feedforward(
         cfg, subj, trial_seed(seed, FAMILIARISATION_TRIAL))
     return subj
 
 
-def simulate_subject(cfg: dict, subject: str, seed: int, experiment: str,
+def simulate_subject(cfg: TwinHri, subject: str, seed: int, experiment: str,
                      online_classifier=None,
                      trial_seed: Callable[[int, int], int] = trial_seed
                      ) -> Iterator[SimulatedHriTrial]:
