@@ -28,6 +28,7 @@ from hapsal.classification.evaluation import evaluate
 from hapsal.classification.models import (
     _stride_fraction,
     decimate,
+    estimator_params,
     fit_predict,
     loso_predictions,
     loso_split,
@@ -36,6 +37,7 @@ from hapsal.classification.models import (
     split_trials,
 )
 from hapsal.classification.stage import build_dataset
+from hapsal.config import typed
 
 
 def _pool(lengths: dict[tuple[str, str], int], rate: float) -> pd.DataFrame:
@@ -222,21 +224,24 @@ def test_config_section_is_valid_and_usable():
     )
     jsonschema.validate(cfg, schema)
     cls = cfg["classification"]
-    assert cls["hhi"]["classes"] == CLASSES
-    for kind, params in cls["models"].items():
-        make_classifier(kind, params, cls["seed"])  # every configured parameter is accepted
-    rf = make_classifier("rf", cls["models"]["rf"], cls["seed"])
+    typed_cls = typed("classification", cls)  # what the train-eval stage takes
+    assert typed_cls.hhi.classes == CLASSES
+    for kind in cls["models"]:
+        params = estimator_params(getattr(typed_cls.models, kind))
+        assert params == cls["models"][kind]  # the configured keys, MISSING ones left out
+        make_classifier(kind, params, typed_cls.seed)  # every configured parameter is accepted
+    rf = make_classifier("rf", estimator_params(typed_cls.models.rf), typed_cls.seed)
     assert (rf.n_estimators, rf.criterion, rf.max_depth) == (100, "entropy", None)
     hhi_trials = [f"T{i:02d}" for i in range(1, 13)]
-    assert split_trial_ids(hhi_trials, cls["hhi"]["test_trials"])[1] == [
+    assert split_trial_ids(hhi_trials, typed_cls.hhi.test_trials)[1] == [
         "T04", "T08", "T10", "T11"]
     hri_trials = [f"T{i:02d}" for i in range(1, 33)]
-    assert len(split_trial_ids(hri_trials, cls["hri"]["test_trials"])[1]) == 8
+    assert len(split_trial_ids(hri_trials, typed_cls.hri.test_trials)[1]) == 8
     df = pd.DataFrame({"subject": "A", "trial": "T01", "x": range(100)})
-    assert len(decimate(df, 1000, cls["hhi"]["rate_hz"])) == 3  # 25 Hz: rows 0, 40, 80
-    rs = cls["hhi"]["repeated_splits"]
-    assert rs["n_test_trials"] == 4 and rs["scheme"] == "one_repetition" and rs["k"] >= 1
-    assert cls["hhi"]["rate_hz"] in cls["hhi"]["rate_sensitivity_hz"]
+    assert len(decimate(df, 1000, typed_cls.hhi.rate_hz)) == 3  # 25 Hz: rows 0, 40, 80
+    rs = typed_cls.hhi.repeated_splits
+    assert rs.n_test_trials == 4 and rs.scheme == "one_repetition" and rs.k >= 1
+    assert typed_cls.hhi.rate_hz in typed_cls.hhi.rate_sensitivity_hz
     bad = {"classification": {**cls, "models": {**cls["models"], "rf": {"n_estimators": 0}}}}
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(bad, schema)
@@ -246,6 +251,25 @@ def test_config_section_is_valid_and_usable():
 # ------------------------------------------------------------------------------------------
 # Hand-worked cases for the classification helpers: the claim rules at their boundaries,
 # classifier construction, MDI ranking, the bootstrap's level and the evaluation's edge cases.
+
+def test_estimator_params_of_a_typed_model_do_not_depend_on_the_key_order():
+    """The keyword arguments of ``classification.models.rf`` (declared fields and extra
+    keys alike) give the same estimator whatever order the config lists them in."""
+    given = {"max_train_samples": 50, "n_jobs": 1, "n_estimators": 7, "max_features": 0.5}
+    one = typed("classification", {"models": {"rf": given}}).models.rf
+    other = typed("classification",
+                  {"models": {"rf": dict(reversed(given.items()))}}).models.rf
+    assert estimator_params(one) == estimator_params(other) == given  # no MISSING fields
+    assert list(one.as_dict()) == list(given)  # the record keeps the config's order
+    fitted = []
+    for spec in (one, other):
+        params = estimator_params(spec)
+        assert params.pop("max_train_samples") == 50  # the stage's, not sklearn's
+        fitted.append(make_classifier("rf", params, 3).get_params())
+    assert fitted[0] == fitted[1]
+    assert (fitted[0]["n_estimators"], fitted[0]["max_features"], fitted[0]["criterion"]) == (
+        7, 0.5, "entropy")
+
 
 def test_make_classifier_defaults_and_overrides():
     rf = make_classifier("RF", None, 3)

@@ -49,6 +49,36 @@ def test_compare_uses_the_bootstrap_level(tmp_path):
     assert 0.5 <= out[0.5]["accuracy_high"] < out[0.95]["accuracy_high"]
 
 
+def test_compare_without_the_rules_bootstrap_level_stops_naming_the_key(tmp_path, capsys):
+    """The stage reads the typed section its rule passed: a key left out is one line naming
+    it (no default re-read from the checkout), and nothing is written."""
+    pred = _predictions(tmp_path)
+    params = json.dumps({"bootstrap": {"n_boot": 50, "seed": 1}})
+    with pytest.raises(SystemExit):
+        main(["compare", "--params-json", params, "--names", "r", "--predictions", str(pred),
+              "--pairs", "r:r", "--out-dir", str(tmp_path / "out")])
+    assert capsys.readouterr().err.strip() == (
+        "hapsal: error: --params-json: classification.bootstrap.level: not passed by the "
+        "rule. Fix: add 'bootstrap.level' to the rule's stage_params('classification', ...) "
+        "in workflow/rules/, or run the stage by hand with --config FILE (the whole config).")
+    assert not (tmp_path / "out" / "ci.csv").exists()
+
+
+def test_compare_records_the_bootstrap_section_as_passed(tmp_path):
+    """The provenance record holds the passed section as it was given (its keys only, an
+    int staying an int), not the typed model's fields."""
+    pred = _predictions(tmp_path)
+    boot = {"level": 0.9, "seed": 3, "n_boot": 20}
+    main(["compare", "--params-json", json.dumps({"bootstrap": boot}), "--names", "r",
+          "--predictions", str(pred), "--pairs", "r:r", "--out-dir", str(tmp_path / "out")])
+    rec = json.loads((tmp_path / "out/ci.csv.prov.json").read_text())
+    assert rec["stage"] == "compare"
+    assert rec["config"] == boot
+    assert isinstance(rec["config"]["n_boot"], int)
+    assert '"n_boot": 20,' in (tmp_path / "out/ci.csv.prov.json").read_text()
+    assert pd.read_csv(tmp_path / "out/ci.csv").iloc[0]["n_boot"] == 20
+
+
 def _two_set_dataset(path: Path) -> tuple[list[str], list[str]]:
     """A pooled dataset with the columns of FSB and FPB; subject S03 is feature-level (its
     space-based columns are empty), so it belongs to FPB's run but not to FSB's."""

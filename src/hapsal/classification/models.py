@@ -1,5 +1,7 @@
 """Classifiers, train/test protocols and decimation (Sections 2.4.2, 2.5, 3.2.1.3).
 
+* :func:`estimator_params` — the keyword arguments of a configured model
+  (``classification.models.<kind>``, typed);
 * :func:`make_classifier` — the random forest of Section 2.4.2 (100 trees, information
   gain = ``criterion="entropy"``, unconstrained depth) and the SVM / ANN comparisons of
   Section 2.5.2 (scaled inputs).
@@ -28,6 +30,8 @@ from hapsal.classification.splits import assert_disjoint, split_keys
 if TYPE_CHECKING:  # scikit-learn is imported where a model is made (start-up, issue 23)
     from sklearn.base import BaseEstimator
 
+    from hapsal.config_models import Mlp, RandomForest, Svm
+
 CLASSIFIER_KINDS: tuple[str, ...] = ("rf", "svm", "mlp")
 
 _RF_DEFAULTS: dict[str, Any] = {
@@ -52,6 +56,16 @@ def _merge(kind: str, estimator_cls: type, defaults: dict, params: dict | None) 
         )
     merged.pop("random_state", None)  # the seed argument is the only source of randomness
     return merged
+
+
+def estimator_params(spec: RandomForest | Svm | Mlp) -> dict[str, Any]:
+    """The keyword arguments ``classification.models.<kind>`` gives (its declared fields
+    that were set, then its extra keys such as ``max_train_samples``), as a new dict for
+    :func:`make_classifier`. Their order is not the config's: the estimator does not
+    depend on the order of its keyword arguments."""
+    from pydantic import MISSING
+
+    return {k: v for k, v in spec if v is not MISSING}
 
 
 def make_classifier(kind: str, params: dict | None, seed: int) -> BaseEstimator:

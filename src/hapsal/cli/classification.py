@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hapsal.cli import CliError, _add_config_args, _section
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Classification
 
 log = logging.getLogger(__name__)
 
@@ -62,17 +66,18 @@ def cmd_train_eval(args: argparse.Namespace) -> None:
                          own, fset, runs)
 
 
-def _train_eval_runs(args: argparse.Namespace, cfg, df, used: list[str], fset: str,
-                     runs: list[tuple[list[str], str]]) -> None:
+def _train_eval_runs(args: argparse.Namespace, cfg: Classification, df, used: list[str],
+                     fset: str, runs: list[tuple[list[str], str]]) -> None:
     """Fit and write every ``(features, out_dir)`` of one feature set on one split."""
+    from hapsal.classification.models import estimator_params
     from hapsal.classification.selection import loso_split, split_trials
     from hapsal.classification.stage import cap_train_rows, save_model_bundle, train_eval
     from hapsal.io.atomic import write_csv, write_json, write_parquet
     from hapsal.io.feature_tables import subjects_with_features
     from hapsal.report.provenance import write_provenance
 
-    study_cfg = cfg[args.study]
-    classes = study_cfg["classes"]
+    study_cfg = getattr(cfg, args.study)
+    classes = study_cfg.classes
     # Feature-level subjects have no space-based metrics: FSB/TSB/WSB runs leave them out.
     df, excluded = subjects_with_features(df, used)
     for subject in excluded:
@@ -80,15 +85,15 @@ def _train_eval_runs(args: argparse.Namespace, cfg, df, used: list[str], fset: s
     if args.held_out:
         train, test = loso_split(df, args.held_out)
     else:
-        train, test = split_trials(df, args.test_trials or study_cfg["test_trials"])
-    params = dict(cfg["models"][args.model])
+        train, test = split_trials(df, args.test_trials or study_cfg.test_trials)
+    params = estimator_params(getattr(cfg.models, args.model))
     if args.n_jobs is not None and "n_jobs" in params:
         params["n_jobs"] = args.n_jobs  # the job's cores; forest results do not depend on it
-    train = cap_train_rows(train, params.pop("max_train_samples", None), cfg["seed"])
+    train = cap_train_rows(train, params.pop("max_train_samples", None), cfg.seed)
     run = {"study": args.study, "model": args.model, "feature_set": fset,
            "held_out": args.held_out, "excluded_subjects": excluded}
     for features, out_dir in runs:
-        res = train_eval(train, test, features, classes, args.model, params, cfg["seed"], run)
+        res = train_eval(train, test, features, classes, args.model, params, cfg.seed, run)
         out = Path(out_dir)
         write_parquet(res.predictions, out / "predictions.parquet")
         write_json(res.summary, out / "metrics.json")
@@ -98,7 +103,7 @@ def _train_eval_runs(args: argparse.Namespace, cfg, df, used: list[str], fset: s
         if args.save_model:
             save_model_bundle(res.model, features, classes, out / "model.pkl")
         for name in ("predictions.parquet", "metrics.json", "confusion.csv"):
-            write_provenance(out / name, [args.dataset], cfg, "train_eval")
+            write_provenance(out / name, [args.dataset], cfg.as_dict(), "train_eval")
 
 
 def cmd_compare(args: argparse.Namespace) -> None:
@@ -110,15 +115,16 @@ def cmd_compare(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
 
     cfg = _section(args, "classification")
-    boot = cfg["bootstrap"]
+    boot = cfg.bootstrap
     preds = {name: pd.read_parquet(path)
              for name, path in zip(args.names, args.predictions, strict=True)}
     ci, mcnemar = compare_runs(preds, [tuple(p.split(":")) for p in args.pairs],
-                               boot["n_boot"], boot["seed"], boot["level"])
+                               boot.n_boot, boot.seed, boot.level)
     write_csv(ci, Path(args.out_dir) / "ci.csv")
     write_csv(mcnemar, Path(args.out_dir) / "mcnemar.csv")
     for f in ("ci.csv", "mcnemar.csv"):
-        write_provenance(Path(args.out_dir) / f, args.predictions, cfg["bootstrap"], "compare")
+        write_provenance(Path(args.out_dir) / f, args.predictions, boot.as_dict(),
+                         "compare")
 
 
 def add_commands(sub) -> None:

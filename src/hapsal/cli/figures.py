@@ -21,7 +21,7 @@ def _chapter2(args: argparse.Namespace) -> None:
     from hapsal.cli import _section
     from hapsal.figures.chapter2 import chapter2_figures
 
-    marks = _section(args, "figures")["forward_marks"]
+    marks = _section(args, "figures").forward_marks
     if args.confusions:  # explicit files (the rule's declared inputs)
         from hapsal.figures.chapter2 import chapter2_figures_from
 

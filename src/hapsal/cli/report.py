@@ -79,15 +79,15 @@ def _stats_hri(args: argparse.Namespace) -> None:
     metrics = list(TASK_METRICS)
     tm = pd.concat([pd.read_csv(p) for p in args.inputs], ignore_index=True)
     out = Path(args.out_dir)
-    tables = task_statistics(tm, metrics, alpha=cfg["alpha"], effsize=cfg["effect_size"],
-                             correction=cfg["rm_correction"])
+    tables = task_statistics(tm, metrics, alpha=cfg.alpha, effsize=cfg.effect_size,
+                             correction=cfg.rm_correction)
     write_csv(tm, out / "task_metrics_hri.csv")
     md = ["# pHRI task metrics: statistics", "",
           "Tables without suffix: the paper's family C1-C3; `_oracle`: all conditions "
           "including C3_oracle (ours).", ""]
     for k, df in tables.items():
         write_csv(df, out / f"{k}_hri.csv")
-        write_provenance(out / f"{k}_hri.csv", args.inputs, cfg, "stats_hri")
+        write_provenance(out / f"{k}_hri.csv", args.inputs, cfg.as_dict(), "stats_hri")
         md += [f"## {k}", "", to_markdown(df)]
     (out / "statistics_hri.md").write_text("\n".join(md))
 

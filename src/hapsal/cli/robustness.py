@@ -11,26 +11,32 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Bootstrap
 
 
-def _write_table(df, path: Path, inputs, cfg: dict, step: str) -> None:
+def _write_table(df, path: Path, inputs, record: Mapping, step: str) -> None:
+    """``df`` as CSV and Markdown, with its provenance (``record``: the config written)."""
     from hapsal.io.atomic import atomic_write, write_csv
     from hapsal.report.provenance import write_provenance
     from hapsal.report.summarize import to_markdown
 
     write_csv(df, path)
     atomic_write(path.with_suffix(".md"), lambda tmp: tmp.write_text(to_markdown(df)))
-    write_provenance(path, inputs, cfg, step)
+    write_provenance(path, inputs, record, step)
 
 
-def _ci_of_runs(dirs, boot: dict) -> list[dict]:
+def _ci_of_runs(dirs, boot: Bootstrap) -> list[dict]:
     import pandas as pd
 
     from hapsal.classification.evaluation import bootstrap_ci
 
-    return [bootstrap_ci(pd.read_parquet(Path(d) / "predictions.parquet"), boot["n_boot"],
-                         boot["seed"], boot["level"]) for d in dirs]
+    return [bootstrap_ci(pd.read_parquet(Path(d) / "predictions.parquet"), boot.n_boot,
+                         boot.seed, boot.level) for d in dirs]
 
 
 def _split_pairs(runs, dirs):
@@ -62,18 +68,19 @@ def _alpha(value: float, what: str = "--alpha") -> float:
     config of the current directory: a stage takes its config from its rule (issue 24)."""
     from hapsal.config import params_section
 
-    return params_section("statistics", {"alpha": value}, what=what)["alpha"]
+    return params_section("statistics", {"alpha": value}, what=what).alpha
 
 
-def _classification_part(args: argparse.Namespace, *path: str) -> dict:
+def _classification_part(args: argparse.Namespace, *path: str) -> Any:
     """``classification.<path>`` of the rule's ``--params-json`` (the part of the
-    classification section the rule passes, nested as in the section)."""
+    classification section the rule passes, nested as in the section), typed (e.g.
+    :class:`~hapsal.config_models.Bootstrap`)."""
     from hapsal.config import params_section
 
     node = params_section("classification", json.loads(args.params_json))
     for key in path:
-        node = node[key]
-    return dict(node)
+        node = getattr(node, key)
+    return node
 
 
 def _repeated_splits(args: argparse.Namespace) -> None:
@@ -96,7 +103,7 @@ def _repeated_splits(args: argparse.Namespace) -> None:
                      ("repeated_splits_summary_hhi", split_summary(runs)),
                      ("repeated_splits_pairs_hhi", pairs),
                      ("repeated_splits_claims_hhi", claim_table(runs, pairs, loso, alpha))):
-        _write_table(df, out / f"{name}.csv", inputs, {**cfg, "alpha": alpha},
+        _write_table(df, out / f"{name}.csv", inputs, {**cfg.as_dict(), "alpha": alpha},
                      "repeated_splits")
 
 
@@ -106,7 +113,7 @@ def _rate_sensitivity(args: argparse.Namespace) -> None:
     boot = _classification_part(args, "bootstrap")
     table = rate_table(args.rates, args.dirs, _ci_of_runs(args.dirs, boot))
     inputs = [Path(d) / n for d in args.dirs for n in ("metrics.json", "predictions.parquet")]
-    _write_table(table, Path(args.out), inputs, boot, "rate_sensitivity")
+    _write_table(table, Path(args.out), inputs, boot.as_dict(), "rate_sensitivity")
 
 
 def _label_ablation(args: argparse.Namespace) -> None:
@@ -115,7 +122,7 @@ def _label_ablation(args: argparse.Namespace) -> None:
     boot = _classification_part(args, "bootstrap")
     table = ablation_table(args.labels, args.dirs, _ci_of_runs(args.dirs, boot))
     inputs = [Path(d) / n for d in args.dirs for n in ("metrics.json", "predictions.parquet")]
-    _write_table(table, Path(args.out), inputs, boot, "label_ablation")
+    _write_table(table, Path(args.out), inputs, boot.as_dict(), "label_ablation")
 
 
 def _figures(args: argparse.Namespace) -> None:

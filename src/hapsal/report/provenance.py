@@ -13,6 +13,7 @@ from collections.abc import Iterable, Mapping
 from functools import cache
 from importlib import metadata
 from pathlib import Path
+from typing import Any
 
 from hapsal.io.atomic import write_json
 
@@ -64,9 +65,15 @@ def package_versions() -> dict[str, str]:
 
 
 def provenance_record(
-    inputs: Iterable[str | Path], params: Mapping | None = None, stage: str = ""
+    inputs: Iterable[str | Path], params: Mapping | Any = None, stage: str = ""
 ) -> dict:
-    """Build the provenance record of one output (pure apart from reading the inputs)."""
+    """Build the provenance record of one output (pure apart from reading the inputs).
+
+    ``params``: the config the output depends on, written as it is: a mapping, or a typed
+    config part (:mod:`hapsal.config_models`), written as the mapping it was built from
+    (``as_dict()``, the config's own keys, values and order)."""
+    if hasattr(params, "as_dict"):
+        params = params.as_dict()
     return {
         "stage": stage,
         "config": params or {},
@@ -77,11 +84,12 @@ def provenance_record(
 
 
 def write_provenance(
-    output: str | Path, inputs: Iterable[str | Path], params: Mapping | None = None,
+    output: str | Path, inputs: Iterable[str | Path], params: Mapping | Any = None,
     stage: str = "", extra: Mapping | None = None,
 ) -> Path:
     """Write ``<output>.prov.json`` next to ``output`` (atomic); ``extra``: more fields of
-    the record (e.g. the segmentation's per-trial diagnostics)."""
+    the record (e.g. the segmentation's per-trial diagnostics); ``params`` as in
+    :func:`provenance_record`."""
     path = Path(str(output) + ".prov.json")
     write_json({**provenance_record(inputs, params, stage), **(extra or {})}, path)
     return path
