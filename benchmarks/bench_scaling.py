@@ -38,6 +38,7 @@ def run_subject_stages(
     Returns ``({stage: seconds}, features)`` with the labelled feature rows (``subject,
     trial, scenario, time, label`` + 40 metrics) at the recording rate.
     """
+    from hapsal.config import typed
     from hapsal.features.table import build_labelled_table
     from hapsal.io.atomic import write_json, write_parquet
     from hapsal.io.readers import load_trial
@@ -56,13 +57,14 @@ def run_subject_stages(
     del sims
     t0 = time.perf_counter()
     tables = []
+    io_cfg = typed("io", cfg["io"])  # the stages take their sections typed
     for tid, _ in trials:
-        raw, meta = load_trial(out / f"{tid}.parquet", "hhi", cfg["io"])
+        raw, meta = load_trial(out / f"{tid}.parquet", "hhi", io_cfg)
         tables.append(torque_trial(raw, meta, ("E", "S")))
     t["torque"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    segs = [segment_trial(tab, expected_sequence("hhi", side["scenario"]),
-                          cfg["segmentation"], "hhi")
+    seg_cfg = typed("segmentation", cfg["segmentation"])
+    segs = [segment_trial(tab, expected_sequence("hhi", side["scenario"]), seg_cfg, "hhi")
             for tab, side in tables]
     t["segment"] = time.perf_counter() - t0
     t0 = time.perf_counter()

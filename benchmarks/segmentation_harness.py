@@ -22,6 +22,7 @@ from pathlib import Path
 
 import yaml
 
+from hapsal.config import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_table
 from hapsal.segmentation.auto import expected_sequence, segment_trial
@@ -59,6 +60,7 @@ def agree(which: str, override: dict, scratch: Path, by_sequence: bool = False) 
     cfg = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
         "segmentation"]
     cfg["hhi"].update(override)
+    cfg = typed("segmentation", cfg, "config/sections/segmentation.yaml")  # as a stage takes it
     res, seqs = [], {}
     for f in sorted((scratch / which).glob("*.pkl")):
         with open(f, "rb") as fh:

@@ -24,11 +24,13 @@ import copy
 import pickle
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
 import yaml
 
+from hapsal.config import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_table
 from hapsal.segmentation.auto import expected_sequence, label_samples, segment_trial
@@ -51,10 +53,10 @@ _INTENT = {0: "idle", _K_T: "translates", _K_R: "rotates (not started)", _K_HOLD
            _K_FOLLOW: "follows", 5: "lifts / puts down"}
 
 
-def _cfgs() -> tuple[dict, dict, list[str]]:
+def _cfgs() -> tuple[dict, Any, list[str]]:
     twin = hhi.load_config(ROOT / "config/sections/twin_hhi.yaml")
-    seg = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
-        "segmentation"]
+    seg = typed("segmentation", yaml.safe_load(
+        (ROOT / "config/sections/segmentation.yaml").read_text())["segmentation"])
     order = yaml.safe_load((ROOT / "config/config.yaml").read_text())["hhi"]["trial_order"]
     return twin, seg, order
 

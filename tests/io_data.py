@@ -103,6 +103,15 @@ def io_section() -> dict:
     return cfg
 
 
+def typed_io(io: dict):
+    """``io`` (an io section mapping, e.g. :func:`io_section` or ``subject_io(...)``) as the
+    typed :class:`~hapsal.config_models.Io` the stages take (a recorded subject's
+    ``subject`` block kept), as the CLI types it (``hapsal.cli._typed_io``)."""
+    from hapsal.config import typed
+
+    return typed("io", io, "test", extra=("subject",))
+
+
 # ------------------------------------------------------------------------ foreign export
 FOREIGN_RATE_HZ = 120.0
 

@@ -47,6 +47,44 @@ SEGMENTATION_CFG = yaml.safe_load(
     (ROOT / "config/sections/segmentation.yaml").read_text())["segmentation"]
 
 
+# The stages take the section typed (hapsal.config_models), as the CLI passes it.
+def seg_cfg(data: dict | None = None):
+    """``data`` (default: the shipped section) as the typed ``segmentation`` section; a
+    partial mapping gives a section of which only the keys given are readable."""
+    from hapsal.config import typed
+
+    return typed("segmentation", SEGMENTATION_CFG if data is None else data, "test")
+
+
+def seg_hhi(base: dict | None = None, **over):
+    """The typed ``segmentation.hhi`` part: ``base`` (default: the shipped one) with
+    ``over`` set."""
+    from hapsal.config_models import SegmentationHhi, build
+
+    return build(SegmentationHhi, {**(SEGMENTATION_CFG["hhi"] if base is None else base),
+                                   **over}, "segmentation.hhi", "test")
+
+
+def seg_hri(base: dict | None = None, **over):
+    """The typed ``segmentation.hri`` part (as :func:`seg_hhi`)."""
+    from hapsal.config_models import SegmentationHri, build
+
+    return build(SegmentationHri, {**(SEGMENTATION_CFG["hri"] if base is None else base),
+                                   **over}, "segmentation.hri", "test")
+
+
+def seg_events(base: dict | None = None, **over):
+    """The typed ``segmentation.hri.events`` part (as :func:`seg_hhi`)."""
+    from hapsal.config_models import SegmentationEvents, build
+
+    return build(SegmentationEvents, {**(SEGMENTATION_CFG["hri"]["events"] if base is None
+                                         else base), **over}, "segmentation.hri.events", "test")
+
+
+#: the shipped segmentation section, typed
+SEG = seg_cfg()
+
+
 def min_jerk(t, t0, t1):
     """Minimum-jerk 0 -> 1 between t0 and t1."""
     s = np.clip((t - t0) / (t1 - t0), 0, 1)

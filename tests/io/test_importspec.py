@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from io_data import FOREIGN_RATE_HZ, spec, write_subject
+from io_data import FOREIGN_RATE_HZ, spec, typed_io, write_subject
 from recorded_data import CONFIG
 
 from hapsal.io.importspec import load_import_spec, sidecar_defaults, subject_io
@@ -28,7 +28,7 @@ def test_foreign_csv_reads_back_to_the_canonical_trial(tmp_path, with_time):
     raw, ref = write_subject(tmp_path / "R01", with_time)
     io_cfg = subject_io(CONFIG["io"], load_import_spec(tmp_path / "R01/import.yaml", "hhi"),
                         tmp_path / "R01/import.yaml")
-    frame, meta = load_trial(raw, "hhi", io_cfg, subject="R01")
+    frame, meta = load_trial(raw, "hhi", typed_io(io_cfg), subject="R01")
     cols = [c for c in ref.columns if not c.startswith("rot")]
     np.testing.assert_allclose(frame[cols], ref[cols], rtol=1e-12, atol=1e-12)
     # Same rotation as the hand-made Euler angles, the yaw wrapped into (-pi, pi].
@@ -53,20 +53,20 @@ def test_sidecar_wins_over_the_spec(tmp_path):
     df["obj_x"] /= 10.0  # this trial was exported in cm
     df.to_csv(raw, index=False)
     io_cfg = subject_io(CONFIG["io"], load_import_spec(tmp_path / "R01/import.yaml"))
-    frame, meta = load_trial(raw, "hhi", io_cfg)
+    frame, meta = load_trial(raw, "hhi", typed_io(io_cfg))
     assert meta["scenario"] == "Sc6" and meta["units_declared"]["pos_x"] == "cm"
     np.testing.assert_allclose(frame["pos_x"], ref["pos_x"], rtol=1e-12, atol=1e-15)
     with pytest.raises(HapsalInputError, match="sidecar says 'R01x', the subject sheet row "
                        "is 'R01'"):
         (tmp_path / "R01/T01.json").write_text(json.dumps({**side, "subject": "R01x"}))
-        load_trial(raw, "hhi", io_cfg, subject="R01")
+        load_trial(raw, "hhi", typed_io(io_cfg), subject="R01")
 
 
 def test_trial_without_sidecar_or_scenario(tmp_path):
     raw, _ = write_subject(tmp_path / "R01", with_time=True, scenarios={"T02": "Sc5"})
     io_cfg = subject_io(CONFIG["io"], load_import_spec(tmp_path / "R01/import.yaml"))
     with pytest.raises(HapsalInputError, match=r"T01.json: file: sidecar not found.*import.yaml"):
-        load_trial(raw, "hhi", io_cfg)
+        load_trial(raw, "hhi", typed_io(io_cfg))
 
 
 def test_subject_io_changes_only_that_subject_and_study():
@@ -88,7 +88,7 @@ def test_subject_io_changes_only_that_subject_and_study():
     assert merged["checks"]["min_duration"] == {"policy": "error", "hhi": 3.0, "hri": 2.0}
     assert merged["subject"] == {"import_spec": "R01/import.yaml", "sample_rate_hz": 120}
     assert subject_io(io, None) == io
-    d = sidecar_defaults(merged, "hhi", "R01/T03.csv", "R01")
+    d = sidecar_defaults(typed_io(merged), "hhi", "R01/T03.csv", "R01")
     assert d["sample_rate_hz"] == 120 and d["scenario"] is None and d["trial"] == "T03"
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from io_data import typed_io
 from recorded_data import (
     CONFIG,
     assert_no_output,
@@ -182,14 +183,14 @@ def test_warn_and_off_policies(tmp_path):
     df.loc[10, "E_Tz"] = 3.0
     path = write_trial(tmp_path, df)
     with pytest.raises(HapsalInputError, match="column E_Tz: row 10"):
-        load_trial(path, "hhi", CONFIG["io"])
-    frame, meta = load_trial(path, "hhi", _io(range={"policy": "warn"}))
+        load_trial(path, "hhi", typed_io(CONFIG["io"]))
+    frame, meta = load_trial(path, "hhi", typed_io(_io(range={"policy": "warn"})))
     assert len(meta["warnings"]) == 1 and "column E_Tz: row 10: 3 N*m" in meta["warnings"][0]
     assert frame.loc[10, "E_Tz"] == 3.0  # warned, never altered
-    _, meta = load_trial(path, "hhi", _io(range={"policy": "off"}))
+    _, meta = load_trial(path, "hhi", typed_io(_io(range={"policy": "off"})))
     assert meta["warnings"] == []
     with pytest.raises(HapsalInputError, match=r"io.checks.range.policy: 'loud' is not a policy"):
-        load_trial(path, "hhi", _io(range={"policy": "loud"}))
+        load_trial(path, "hhi", typed_io(_io(range={"policy": "loud"})))
 
 
 def test_check_functions_on_hand_made_arrays():

@@ -20,7 +20,7 @@ import pandas as pd
 import pytest
 import scipy.io
 import yaml
-from io_data import make_frame, make_sidecar, rot_x, write_trial
+from io_data import make_frame, make_sidecar, rot_x, typed_io, write_trial
 from recorded_data import CONFIG, sidecar, trial_frame
 
 from hapsal.io import atomic, readers, validate
@@ -92,7 +92,7 @@ def _write(tmp_path, df, units_deg: bool, orientation: dict | None):
 @pytest.mark.parametrize("fmt", sorted(ORIENT))
 def test_angle_unit_in_the_sidecar_is_not_applied_to_converted_euler_angles(tmp_path, fmt):
     path = _write(tmp_path, _recording(fmt), units_deg=True, orientation=ORIENT[fmt])
-    frame, meta = load_trial(path, "hhi", CONFIG["io"])
+    frame, meta = load_trial(path, "hhi", typed_io(CONFIG["io"]))
     np.testing.assert_allclose(frame[ROT].to_numpy(), ANGLES, rtol=0, atol=1e-12)
     assert {c: meta["units_declared"][c] for c in ROT} == dict.fromkeys(ROT, "rad")
     assert meta["orientation"]["format"] == fmt
@@ -104,7 +104,7 @@ def test_angle_unit_in_the_config_is_not_applied_to_converted_euler_angles(tmp_p
     io_cfg["units"]["hhi"].update({c: "deg" for c in ROT})
     io_cfg.setdefault("orientation", {})["hhi"] = ORIENT[fmt]  # declared in config, not sidecar
     path = _write(tmp_path, _recording(fmt), units_deg=False, orientation=None)
-    frame, _ = load_trial(path, "hhi", io_cfg)
+    frame, _ = load_trial(path, "hhi", typed_io(io_cfg))
     np.testing.assert_allclose(frame[ROT].to_numpy(), ANGLES, rtol=0, atol=1e-12)
 
 
@@ -121,7 +121,7 @@ def test_angle_unit_in_an_import_spec_beside_a_quaternion(tmp_path):
     (tmp_path / "import.yaml").write_text(yaml.safe_dump(spec))
     io_cfg = subject_io(CONFIG["io"], load_import_spec(tmp_path / "import.yaml", "hhi"),
                         tmp_path / "import.yaml")
-    frame, _ = load_trial(tmp_path / "T01.csv", "hhi", io_cfg)
+    frame, _ = load_trial(tmp_path / "T01.csv", "hhi", typed_io(io_cfg))
     np.testing.assert_allclose(frame[ROT].to_numpy(), ANGLES, rtol=0, atol=1e-12)
 
 
@@ -129,7 +129,7 @@ def test_declared_degrees_of_recorded_euler_angles_are_converted_once(tmp_path):
     df = trial_frame(n=N)
     df[ROT] = np.degrees(ANGLES)
     path = _write(tmp_path, df, units_deg=True, orientation={"format": "euler_xyz"})
-    frame, meta = load_trial(path, "hhi", CONFIG["io"])
+    frame, meta = load_trial(path, "hhi", typed_io(CONFIG["io"]))
     np.testing.assert_allclose(frame[ROT].to_numpy(), ANGLES, rtol=1e-12, atol=1e-15)
     assert meta["units_declared"]["rot_x"] == "deg"
 
@@ -144,7 +144,7 @@ def test_declared_degrees_of_recorded_euler_angles_are_converted_once(tmp_path):
 def test_load_trial_parquet_roundtrip(tmp_path, io_cfg):
     df = make_frame("hhi")
     path = write_trial(tmp_path, df)
-    frame, meta = readers.load_trial(path, "hhi", io_cfg)
+    frame, meta = readers.load_trial(path, "hhi", typed_io(io_cfg))
     assert list(frame.columns) == required_columns("hhi")
     assert all(frame.dtypes == np.float64)
     np.testing.assert_array_equal(frame.to_numpy(), df.to_numpy())
@@ -157,7 +157,7 @@ def test_parquet_with_time_as_index(tmp_path, io_cfg):
     path = tmp_path / "trial.parquet"
     df.set_index("time").to_parquet(path)
     atomic.write_json(make_sidecar("hhi"), path.with_suffix(".json"))
-    frame, _ = readers.load_trial(path, "hhi", io_cfg)
+    frame, _ = readers.load_trial(path, "hhi", typed_io(io_cfg))
     np.testing.assert_array_equal(frame.to_numpy(), df.to_numpy())
 
 
@@ -167,7 +167,7 @@ def test_load_trial_hri_keeps_ctrl_and_drops_extras(tmp_path, io_cfg):
     df["ctrl_mode"] = np.r_[np.zeros(20), np.ones(20)]
     df["ctrl_target_x"] = np.nan  # no target estimate yet: allowed in ctrl_*
     path = write_trial(tmp_path, df, ".csv", study="hri")
-    frame, meta = readers.load_trial(path, "hri", io_cfg)
+    frame, meta = readers.load_trial(path, "hri", typed_io(io_cfg))
     assert list(frame.columns) == [*required_columns("hri"), "ctrl_mode", "ctrl_target_x"]
     assert frame["ctrl_mode"].sum() == 20.0
     assert meta["dropped_columns"] == ["Unnamed: 0"]
@@ -196,7 +196,7 @@ def test_csv_column_map_and_unit_conversion(tmp_path, io_cfg):
     side_units = {**{k: v for k, v in units.items() if k != "rot_x"}, "rec_rot_x": "deg"}
     path = write_trial(tmp_path, raw, ".csv", make_sidecar("hhi", side_units))
     cfg = {**io_cfg, "column_map": {"hhi": recorded, "hri": {}}}
-    frame, meta = readers.load_trial(path, "hhi", cfg)
+    frame, meta = readers.load_trial(path, "hhi", typed_io(cfg))
     np.testing.assert_allclose(frame["time"], [0.0, 0.001, 0.002, 0.003], rtol=1e-15)
     np.testing.assert_allclose(frame["E_Fx"], [1.5, -0.25, 0.0, 0.002], rtol=1e-15)
     assert frame["S_Tz"].iloc[0] == pytest.approx(0.1, rel=1e-15)
@@ -209,7 +209,7 @@ def test_csv_column_map_and_unit_conversion(tmp_path, io_cfg):
 def test_missing_channel_csv(tmp_path, io_cfg):
     path = write_trial(tmp_path, make_frame("hhi").drop(columns=["S_Fy", "rot_z"]), ".csv")
     with pytest.raises(HapsalInputError) as err:
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
     msg = str(err.value)
     assert str(path) in msg and "['S_Fy', 'rot_z']" in msg and "io.column_map.hhi" in msg
 
@@ -223,7 +223,7 @@ def test_truncated_parquet(tmp_path, io_cfg):
     assert str(path) in str(err.value) and "re-export" in str(err.value)
     path.write_bytes(b"PAR1" + b"\x00garbage" * 20)
     with pytest.raises(HapsalInputError, match="cannot read Parquet"):
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
 
 
 def test_corrupted_mat_and_unsupported_suffix(tmp_path):
@@ -247,7 +247,7 @@ def test_non_increasing_timestamp_is_named_with_its_row_and_both_values(
     df.loc[row, "time"] = t
     path = write_trial(tmp_path, df)
     with pytest.raises(HapsalInputError) as err:
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
     msg = str(err.value)
     assert f"time: row {row}: {problem} timestamp" in msg
     assert shown in msg
@@ -258,13 +258,13 @@ def test_rate_off_by_five_percent(tmp_path, io_cfg):
     df["time"] = np.arange(len(df)) / 950.0  # recorded at 950 Hz, declared 1000 Hz
     path = write_trial(tmp_path, df)
     with pytest.raises(HapsalInputError) as err:
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
     msg = str(err.value)
     assert "measured sample rate 950 Hz" in msg and "declared sample_rate_hz 1000 Hz" in msg
     # 0.5 % off is within the 1 % tolerance.
     df["time"] = np.arange(len(df)) / 1005.0
     path = write_trial(tmp_path, df)
-    readers.load_trial(path, "hhi", io_cfg)
+    readers.load_trial(path, "hhi", typed_io(io_cfg))
 
 
 def test_nan_run_policies(tmp_path, io_cfg):
@@ -274,13 +274,13 @@ def test_nan_run_policies(tmp_path, io_cfg):
     path = write_trial(tmp_path, df)
     # "error": earliest run reported with column, first row and run length.
     with pytest.raises(HapsalInputError) as err:
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
     msg = str(err.value)
     assert "column S_Fz: row 10: 3 consecutive non-finite value(s) (NaN first)" in msg
     assert "io.gap_policy: interpolate" in msg and "2 column(s): ['E_Tx', 'S_Fz']" in msg
     # "interpolate": short interior runs are bridged linearly in time.
     cfg = {**io_cfg, "gap_policy": "interpolate"}
-    frame, meta = readers.load_trial(path, "hhi", cfg)
+    frame, meta = readers.load_trial(path, "hhi", typed_io(cfg))
     a, b = df.loc[9, "S_Fz"], df.loc[13, "S_Fz"]
     np.testing.assert_allclose(frame.loc[10:12, "S_Fz"], a + (b - a) * np.array([1, 2, 3]) / 4)
     c, d = df.loc[19, "E_Tx"], df.loc[21, "E_Tx"]
@@ -292,13 +292,13 @@ def test_nan_run_policies(tmp_path, io_cfg):
     assert {"column": "E_Tx", "row": 20, "length": 1} in meta["interpolated_gaps"]
     # A run longer than max_gap_samples is still an error.
     with pytest.raises(HapsalInputError, match=r"column S_Fz: row 10: .*io.max_gap_samples = 2"):
-        readers.load_trial(path, "hhi", {**cfg, "max_gap_samples": 2})
+        readers.load_trial(path, "hhi", typed_io({**cfg, "max_gap_samples": 2}))
     # A gap touching the end cannot be interpolated.
     df2 = make_frame("hhi", n=30)
     df2.loc[29, "pos_x"] = np.nan
     path2 = write_trial(tmp_path, df2)
     with pytest.raises(HapsalInputError, match="column pos_x: row 29: .*start/end"):
-        readers.load_trial(path2, "hhi", cfg)
+        readers.load_trial(path2, "hhi", typed_io(cfg))
 
 
 def test_nan_time_never_interpolated(tmp_path, io_cfg):
@@ -306,7 +306,7 @@ def test_nan_time_never_interpolated(tmp_path, io_cfg):
     df.loc[5, "time"] = np.nan
     path = write_trial(tmp_path, df)
     with pytest.raises(HapsalInputError, match="time: row 5: non-finite timestamp"):
-        readers.load_trial(path, "hhi", {**io_cfg, "gap_policy": "interpolate"})
+        readers.load_trial(path, "hhi", typed_io({**io_cfg, "gap_policy": "interpolate"}))
 
 
 def test_undeclared_unit(tmp_path, io_cfg):
@@ -314,12 +314,12 @@ def test_undeclared_unit(tmp_path, io_cfg):
     path = write_trial(tmp_path, make_frame("hhi"), sidecar=make_sidecar("hhi", units))
     cfg = {**io_cfg, "units": {"hhi": {}, "hri": {}}}
     with pytest.raises(HapsalInputError) as err:
-        readers.load_trial(path, "hhi", cfg)
+        readers.load_trial(path, "hhi", typed_io(cfg))
     msg = str(err.value)
     assert "units: no unit declared for column(s) ['E_Ty', 'pos_z']" in msg
     assert "io.units.hhi" in msg
     # The config default fills the gap.
-    frame, meta = readers.load_trial(path, "hhi", io_cfg)
+    frame, meta = readers.load_trial(path, "hhi", typed_io(io_cfg))
     assert meta["units_declared"]["E_Ty"] == "N*m"
     # validate_trial on its own also refuses undeclared units.
     with pytest.raises(HapsalInputError, match="no unit declared"):
@@ -330,13 +330,13 @@ def test_unknown_and_wrong_dimension_unit(tmp_path, io_cfg):
     units = {**{c: CANONICAL_UNITS[c] for c in required_columns("hhi")}, "E_Fx": "lbf"}
     path = write_trial(tmp_path, make_frame("hhi"), sidecar=make_sidecar("hhi", units))
     with pytest.raises(HapsalInputError) as err:
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
     msg = str(err.value)
     assert "units.E_Fx: unknown unit 'lbf'" in msg and "'mN'" in msg and "'deg'" in msg
     units["E_Fx"] = "mm"
     path = write_trial(tmp_path, make_frame("hhi"), sidecar=make_sidecar("hhi", units))
     with pytest.raises(HapsalInputError, match=r"'mm' is a length, column E_Fx is a force"):
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
 
 
 def test_bad_sidecar_rotation(tmp_path):
@@ -372,13 +372,13 @@ def test_bad_sidecar_rotation(tmp_path):
 def test_sidecar_study_mismatch(tmp_path, io_cfg):
     path = write_trial(tmp_path, make_frame("hhi"))
     with pytest.raises(HapsalInputError, match="sidecar says 'hhi', pipeline expects 'hri'"):
-        readers.load_trial(path, "hri", io_cfg)
+        readers.load_trial(path, "hri", typed_io(io_cfg))
     # The file name is the trial id downstream (features, trial split): a sidecar naming
     # another trial (a copied sidecar) is an error, not silently two trials of one name.
     atomic.write_json({**make_sidecar("hhi"), "trial": "T01"}, path.with_suffix(".json"))
     with pytest.raises(HapsalInputError, match=r"trial.json: trial: sidecar says 'T01', the "
                        r"file is trial.parquet"):
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
 
 
 def test_non_numeric_value(tmp_path, io_cfg):
@@ -386,7 +386,7 @@ def test_non_numeric_value(tmp_path, io_cfg):
     df.loc[7, "E_Fz"] = "overload"
     path = write_trial(tmp_path, df, ".csv")
     with pytest.raises(HapsalInputError, match="column E_Fz: row 7: non-numeric value 'overload'"):
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
 
 
 def test_unknown_scenario_in_sidecar(tmp_path, io_cfg):
@@ -395,12 +395,12 @@ def test_unknown_scenario_in_sidecar(tmp_path, io_cfg):
     path = write_trial(tmp_path, make_frame("hhi"), sidecar=side)
     with pytest.raises(HapsalInputError, match=r"trial.json: scenario: unknown hhi scenario "
                        r"'Sc9'. Fix: use one of Sc1, Sc2"):
-        readers.load_trial(path, "hhi", io_cfg)
+        readers.load_trial(path, "hhi", typed_io(io_cfg))
 
 def test_mat_roundtrip_equals_parquet(tmp_path, io_cfg):
     df = make_frame("hhi", n=30, seed=3)
     ref_path = write_trial(tmp_path, df)
-    ref, _ = readers.load_trial(ref_path, "hhi", io_cfg)
+    ref, _ = readers.load_trial(ref_path, "hhi", typed_io(io_cfg))
     cols = list(df.columns)
     layouts = {
         "struct": {"trial": {c: df[c].to_numpy() for c in cols}},
@@ -411,7 +411,7 @@ def test_mat_roundtrip_equals_parquet(tmp_path, io_cfg):
         path = tmp_path / f"{name}.mat"
         scipy.io.savemat(path, content)
         atomic.write_json(make_sidecar("hhi"), path.with_suffix(".json"))
-        frame, _ = readers.load_trial(path, "hhi", io_cfg)
+        frame, _ = readers.load_trial(path, "hhi", typed_io(io_cfg))
         pd.testing.assert_frame_equal(frame, ref, check_exact=True)
 
 
@@ -452,7 +452,7 @@ def _foreign(tmp_path, **extra):
 
 def _error(raw, io_cfg) -> str:
     with pytest.raises(HapsalInputError) as err:
-        load_trial(raw, "hhi", io_cfg, subject="R01")
+        load_trial(raw, "hhi", typed_io(io_cfg), subject="R01")
     return str(err.value)
 
 
@@ -556,12 +556,12 @@ def test_a_declared_csv_layout_reads_the_same_trial_as_plain_csv(tmp_path):
     """import.yaml ``csv``: a preamble (skip_rows), ';' fields and decimal commas read to
     the same canonical frame as the comma-separated export of the same samples."""
     raw, _, io_cfg = _foreign(tmp_path)
-    plain, _ = load_trial(raw, "hhi", io_cfg, subject="R01")
+    plain, _ = load_trial(raw, "hhi", typed_io(io_cfg), subject="R01")
     df = pd.read_csv(raw)
     df.to_csv(raw, sep=";", decimal=",", index=False)
     raw.write_text("# LabX FT-logger v2.3 export\n# date: 2024-05-01\n" + raw.read_text())
     io_cfg["subject"]["csv"] = {"sep": ";", "decimal": ",", "skip_rows": 2}
-    got, _ = load_trial(raw, "hhi", io_cfg, subject="R01")
+    got, _ = load_trial(raw, "hhi", typed_io(io_cfg), subject="R01")
     pd.testing.assert_frame_equal(got, plain)
     # a truncated last row is still found with the declared separator
     lines = raw.read_text().splitlines()

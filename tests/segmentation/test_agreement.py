@@ -16,6 +16,7 @@ import pytest
 import yaml
 from sklearn.exceptions import UndefinedMetricWarning
 
+from hapsal.config import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_of_trials, agreement_table
 from hapsal.segmentation.auto import expected_sequence, segment_trial
@@ -76,7 +77,7 @@ def _twin_agreement(internal_force: bool) -> pd.DataFrame:
     if not internal_force:
         cfg["internal_force"]["dyad_mean_N"]["sd"] = 0.0
         cfg["internal_force"]["within_trial_sd_N"] = 0.0
-    seg_cfg = CFG
+    seg_cfg = typed("segmentation", CFG)
     sims = hhi.simulate_subject(cfg, "X01", 4242, [("T01", "Sc4"), ("T02", "Sc1"),
                                                      ("T03", "Sc3"), ("T04", "Sc6")])
     res = []

@@ -24,14 +24,16 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from segmentation_data import SEG as TCFG
 from segmentation_data import SEGMENTATION_CFG as CFG
 from segmentation_data import constant_squeeze as _constant
 from segmentation_data import drifting_squeeze as _drifting
+from segmentation_data import seg_cfg, seg_hhi, seg_hri, write_annotation
 from segmentation_data import squeeze_trial as _trial
 from segmentation_data import with_couple as _with_couple
-from segmentation_data import write_annotation
 from sklearn.metrics import cohen_kappa_score
 
+from hapsal.config import ConfigError
 from hapsal.segmentation import auto as A
 from hapsal.segmentation.agreement import agreement, agreement_table
 from hapsal.segmentation.auto import (
@@ -76,9 +78,9 @@ def test_a_merged_episode_shorter_than_the_minimum_is_still_dropped():
     assert _episodes(MASK, min_duration_s=8.0) == [[14.0, 22.0]]
 
 
-def _cfg(study: str) -> dict:
+def _cfg(study: str):
     sub = {**SEG[study], "min_duration_s": 5.0, "gap_close_s": 2.0}
-    return {"segmentation": {**SEG, study: sub}}
+    return seg_cfg({**SEG, study: sub})
 
 
 @pytest.mark.parametrize("study, kinds", [("hhi", ("HT", "HR", "CT", "CR")),
@@ -104,7 +106,7 @@ def test_detect_candidates_closes_gaps_before_dropping_short_runs(monkeypatch, s
 #
 @pytest.mark.parametrize("squeeze", [_constant, _drifting], ids=["constant", "drifting"])
 def test_conflict_on_top_of_a_squeeze_is_detected_with_its_onset(squeeze):
-    seg = segment_trial(_trial(squeeze, conflict_N=12.0), ["CT"], CFG, "hhi")
+    seg = segment_trial(_trial(squeeze, conflict_N=12.0), ["CT"], TCFG, "hhi")
     assert list(seg["behaviour"]) == ["CT"]
     # onset 8.0 s (the push leaves zero); the yield at 9.5 s collapses it within ~0.1 s
     assert abs(seg["t_start"].iloc[0] - 8.0) <= 0.2
@@ -114,7 +116,7 @@ def test_conflict_on_top_of_a_squeeze_is_detected_with_its_onset(squeeze):
 
 @pytest.mark.parametrize("squeeze", [_constant, _drifting], ids=["constant", "drifting"])
 def test_a_squeeze_without_conflict_is_no_conflict(squeeze):
-    seg = segment_trial(_trial(squeeze), ["CT"], CFG, "hhi")
+    seg = segment_trial(_trial(squeeze), ["CT"], TCFG, "hhi")
     assert len(seg) == 0
     assert seg.attrs["missing"] == [(0, "CT")]
 
@@ -122,14 +124,14 @@ def test_a_squeeze_without_conflict_is_no_conflict(squeeze):
 def test_the_earlier_trailing_quantile_reading_takes_the_squeeze_for_a_conflict():
     # opposing z forces of 8 N from the lift on rise above the trailing low quantile of the
     # grounded object (0 N): the old reading marks the whole airborne hold as one CT
-    cfg = {**CFG["hhi"], "conflict_reference": "trailing_quantile"}
+    cfg = seg_hhi(conflict_reference="trailing_quantile")
     seg = segment_trial(_trial(_constant, conflict_N=12.0), ["CT"], cfg, "hhi")
     assert list(seg["behaviour"]) == ["CT"]
     assert seg["t_start"].iloc[0] < 5.5 and seg["t_end"].iloc[0] > 14.0
 
 
 def test_a_compromise_ending_is_matched_to_the_gave_way_alternative():
-    seg = segment_trial(_trial(_constant, conflict_N=12.0, move_m=0.2), ["CT"], CFG, "hhi")
+    seg = segment_trial(_trial(_constant, conflict_N=12.0, move_m=0.2), ["CT"], TCFG, "hhi")
     assert list(seg["behaviour"]) == ["CT", "HT"]
     assert seg.attrs["sequence"] == "gave_way"
     assert abs(seg["t_start"].iloc[0] - 8.0) <= 0.2
@@ -138,7 +140,7 @@ def test_a_compromise_ending_is_matched_to_the_gave_way_alternative():
     assert 9.5 <= seg["t_start"].iloc[1] <= 9.8
     # with Table 2.1's order only, the compromise motion is dropped
     table_only = segment_trial(_trial(_constant, conflict_N=12.0, move_m=0.2), ["CT"],
-                               {**CFG["hhi"], "sequence_alternatives": []}, "hhi")
+                               seg_hhi(sequence_alternatives=[]), "hhi")
     assert list(table_only["behaviour"]) == ["CT"]
     assert table_only.attrs["sequence"] == "table"
 
@@ -148,12 +150,12 @@ def test_a_compromise_ending_is_matched_to_the_gave_way_alternative():
 # z = -0.2 m, so the handle forces form a couple C = tau_c_E_x + tau_c_S_x = -0.4 f about x
 # and S's wrist alone keeps the object from turning (tau_m_S_x = +0.4 f): the differential
 # torque (tau_S_x - tau_E_x) / 2 = 0.2 f although nobody twists against anybody.
-HORIZONTAL = {**CFG["hhi"], "conflict_axes": "horizontal"}
+HORIZONTAL = seg_hhi(conflict_axes="horizontal")
 
 
 def test_a_lateral_push_against_a_hold_is_a_ct_in_the_horizontal_reading_only():
     lateral = _with_couple(_trial(_constant), lateral_N=12.0)
-    grasp = segment_trial(lateral, ["CR"], CFG, "hhi")
+    grasp = segment_trial(lateral, ["CR"], TCFG, "hhi")
     assert list(grasp["behaviour"]) == ["CR"]  # the holder's wrist torque, read as a twist
     seg = segment_trial(lateral, ["CT"], HORIZONTAL, "hhi")
     assert list(seg["behaviour"]) == ["CT"]
@@ -336,7 +338,7 @@ def _write(tmp_path: Path, text: str) -> Path:
 def test_sc4_cr_ht_ct_found_with_boundaries():
     events = [("CR", 7.0, 9.0), ("HT", 10.0, 12.0), ("CT", 13.5, 16.0)]
     table = _hhi_table(events)
-    seg = segment_trial(table, expected_sequence("hhi", "Sc4"), CFG, "hhi")
+    seg = segment_trial(table, expected_sequence("hhi", "Sc4"), TCFG, "hhi")
     assert list(seg.columns) == ["t_start", "t_end", "behaviour", "method"]
     assert (seg["method"] == "auto").all()
     # HT boundaries: min-jerk speed crosses 0.05 m/s at ~12 % of the movement (0.24 s)
@@ -347,7 +349,7 @@ def test_sc4_cr_ht_ct_found_with_boundaries():
 def test_sc1_hr_yaw_ramp_then_ct():
     events = [("HR", 7.0, 9.0), ("CT", 11.0, 13.0)]
     table = _hhi_table(events, seed=1)
-    seg = segment_trial(table, ["HR", "CT"], CFG, "hhi")
+    seg = segment_trial(table, ["HR", "CT"], TCFG, "hhi")
     # yaw-rate threshold 0.15 rad/s vs peak 1.875 * 0.8 / 2 = 0.75 rad/s -> tau ~ 0.095
     _close(seg, [("HR", 7.19, 8.81), ("CT", 11.0, 13.0)], tol=0.25)
 
@@ -356,7 +358,7 @@ def test_two_consecutive_ht_split_at_speed_dip():
     # Two translations that blend (second starts before the first has stopped)
     events = [("HR", 7.0, 8.5), ("HT", 9.5, 11.5), ("HT", 11.3, 13.3), ("HR", 14.5, 16.0)]
     table = _hhi_table(events, seed=2)
-    seg = segment_trial(table, expected_sequence("hhi", "Sc5"), CFG, "hhi")
+    seg = segment_trial(table, expected_sequence("hhi", "Sc5"), TCFG, "hhi")
     assert list(seg["behaviour"]) == ["HR", "HT", "HT", "HR"]
     ht = seg[seg["behaviour"] == "HT"]
     assert ht["t_end"].iloc[0] <= ht["t_start"].iloc[1]
@@ -367,7 +369,7 @@ def test_pause_and_nonexpected_kind_dropped():
     # A CR episode in a scenario that expects only HR, CT is dropped and reported.
     events = [("HR", 7.0, 9.0), ("CR", 10.0, 11.0), ("CT", 13.0, 15.0)]
     table = _hhi_table(events, seed=3)
-    seg = segment_trial(table, ["HR", "CT"], CFG, "hhi")
+    seg = segment_trial(table, ["HR", "CT"], TCFG, "hhi")
     assert list(seg["behaviour"]) == ["HR", "CT"]
     dropped = pd.DataFrame(seg.attrs["dropped"])
     cr = dropped[dropped["behaviour"] == "CR"]
@@ -386,7 +388,7 @@ def test_static_grasp_before_lift_is_never_a_candidate():
     before = t < 4.5
     table.loc[before, "F_E_z"] = -10.0
     table.loc[before, "F_S_z"] = 10.0
-    seg = segment_trial(table, ["HR", "CT"], CFG, "hhi")
+    seg = segment_trial(table, ["HR", "CT"], TCFG, "hhi")
     assert list(seg["behaviour"]) == ["HR"]
     assert seg.attrs["missing"] == [(1, "CT")]
 
@@ -394,16 +396,18 @@ def test_static_grasp_before_lift_is_never_a_candidate():
 def test_missing_config_key_and_column_errors():
     table = _hhi_table([("HR", 7.0, 9.0)])
     bad = {k: v for k, v in CFG["hhi"].items() if k != "ct_force_threshold_N"}
-    with pytest.raises(ValueError, match="ct_force_threshold_N"):
-        segment_trial(table, ["HR"], {"hhi": bad}, "hhi")
+    with pytest.raises(ConfigError, match="^" + re.escape(
+            "test: segmentation.hhi.ct_force_threshold_N: not passed by the rule. Fix: add "
+            "'hhi.ct_force_threshold_N' to the rule's stage_params('segmentation', ...)")):
+        segment_trial(table, ["HR"], seg_cfg({"hhi": bad}), "hhi")
     with pytest.raises(ValueError, match="tau_S_x"):
-        segment_trial(table.drop(columns="tau_S_x"), ["HR"], CFG, "hhi")
+        segment_trial(table.drop(columns="tau_S_x"), ["HR"], TCFG, "hhi")
     with pytest.raises(ValueError, match="WH"):
-        segment_trial(table, ["WH"], CFG, "hhi")
+        segment_trial(table, ["WH"], TCFG, "hhi")
 
 
 def test_hri_wh_cd_cp():
-    seg = segment_trial(_hri_table(), ["WH", "CD", "WH", "CP"], CFG, "hri")
+    seg = segment_trial(_hri_table(), ["WH", "CD", "WH", "CP"], TCFG, "hri")
     assert list(seg["behaviour"]) == ["WH", "CD", "WH", "CP"]
     cd = seg.iloc[1]
     cp = seg.iloc[3]
@@ -559,10 +563,8 @@ def _at(mask: np.ndarray, *times: float) -> list[bool]:
     return [bool(mask[int(round(t * FS))]) for t in times]
 
 
-def _cfg_2(**over) -> dict:
-    c = copy.deepcopy(CFG_2)
-    c.update(over)
-    return c
+def _cfg_2(**over):
+    return seg_hri(copy.deepcopy(CFG_2), **over)
 
 
 def test_cp_only_branch():
@@ -678,7 +680,7 @@ def _held_cr_table(deflection_rad: float, yield_back: bool, seed: int = 0) -> pd
 
 
 def test_cr_starts_at_the_torque_rise_although_the_object_deflects():
-    seg = segment_trial(_held_cr_table(0.15, yield_back=True), ["CR"], CFG, "hhi")
+    seg = segment_trial(_held_cr_table(0.15, yield_back=True), ["CR"], TCFG, "hhi")
     assert list(seg["behaviour"]) == ["CR"]
     t0, t1 = seg["t_start"].iloc[0], seg["t_end"].iloc[0]
     # the opposition passes 0.15 N m at 10 % of the ramp (min jerk: s ~ 0.26 -> 7.2 s); the
@@ -689,7 +691,7 @@ def test_cr_starts_at_the_torque_rise_although_the_object_deflects():
 
 
 def test_cr_lasts_while_the_opposition_decays_on_a_static_object():
-    seg = segment_trial(_held_cr_table(0.15, yield_back=False), ["CR"], CFG, "hhi")
+    seg = segment_trial(_held_cr_table(0.15, yield_back=False), ["CR"], TCFG, "hhi")
     # the object stays deflected: the conflict ends when the opposition has collapsed to
     # half its peak (release_fraction 0.5): 0.15 * ln 2 = 0.10 s after the yield (+ smoothing)
     assert 9.05 < seg["t_end"].iloc[0] < 9.25
@@ -698,7 +700,7 @@ def test_cr_lasts_while_the_opposition_decays_on_a_static_object():
 def test_opposing_torques_during_a_large_rotation_are_not_a_conflict():
     # Same torques, but the object turns by 1.2 rad: a considerable movement (HR-like),
     # whose static tail alone may remain as a short core, never the whole episode.
-    seg = segment_trial(_held_cr_table(1.2, yield_back=False), ["CR"], CFG, "hhi")
+    seg = segment_trial(_held_cr_table(1.2, yield_back=False), ["CR"], TCFG, "hhi")
     # the turn is an HR; a CR may last only until the object has turned by
     # cr_max_excursion_rad (0.3 rad: s ~ 0.25 of the min-jerk ramp, ~7.3 s), and nothing
     # after the turn is a conflict
@@ -801,7 +803,7 @@ def _hri_cfg(**kw):
                wh_speed_threshold_m_s=0.5, cd_force_threshold_N=5.0, cp_force_threshold_N=5.0,
                cp_after_peak_fraction=None, cp_window_before_stop_s=None, stop_speed_m_s=0.01)
     cfg.update(kw)
-    return cfg
+    return seg_hri(cfg)
 
 
 def _masks(table, cfg, expected=("CD", "WH", "CP")):
@@ -883,7 +885,7 @@ def test_hhi_masks_missing_column_full_text():
             "'rot_x', 'F_E_y', 'F_E_z', 'F_S_y', 'F_S_z', 'tau_E_x', 'tau_S_x']; the torque "
             "stage must write them (docs/data_formats.md, 'Torque table'); available: "
             "['time']")):
-        A.hhi_candidate_masks(table, CFG["hhi"], [])
+        A.hhi_candidate_masks(table, TCFG.hhi, [])
 
 
 def test_hhi_airborne_rest_level_over_the_closed_rest_window():
@@ -892,8 +894,8 @@ def test_hhi_airborne_rest_level_over_the_closed_rest_window():
     table = pd.DataFrame({"time": t, "pos_x": [0.0, 0.1, 0.2, 0.28, 0.32, 0.5],
                           "pos_y": z, "pos_z": z, "rot_x": z, "F_E_y": z, "F_E_z": z,
                           "F_S_y": z, "F_S_z": z, "tau_E_x": z, "tau_S_x": z})
-    cfg = dict(CFG["hhi"], smoothing_s=0.1, rest_window_s=1.0, lift_height_m=0.2,
-               ht_speed_threshold_m_s=-1.0, restrict_to_airborne=True)
+    cfg = seg_hhi(smoothing_s=0.1, rest_window_s=1.0, lift_height_m=0.2,
+                  ht_speed_threshold_m_s=-1.0, restrict_to_airborne=True)
     # rest = median of the samples at t <= 1.0 s: (0, 0.1, 0.2) -> 0.1; airborne when
     # pos_x - 0.1 > 0.2; the HT threshold -1 makes HT the airborne mask itself
     ht = A.hhi_candidate_masks(table, cfg, [])["HT"]
@@ -993,9 +995,9 @@ def _table_2(**cols):
 
 def _cfg_3(**kw):
     # no smoothing (1 sample), baseline = running minimum (0 before the step)
-    return {**CFG["hhi"], "smoothing_s": 0.1, "baseline_window_s": 100.0,
-            "baseline_quantile": 0.0, "restrict_to_airborne": False,
-            "conflict_reference": "trailing_quantile", **kw}
+    return seg_hhi(**{"smoothing_s": 0.1, "baseline_window_s": 100.0,
+                      "baseline_quantile": 0.0, "restrict_to_airborne": False,
+                      "conflict_reference": "trailing_quantile", **kw})
 
 
 def _masks_2(table, cfg):
@@ -1065,7 +1067,7 @@ def _held_conflict():
            "baseline_quantile": 0.0, "restrict_to_airborne": False,
             "conflict_reference": "trailing_quantile",
            "ct_force_threshold_N": 9.0, "cr_torque_threshold_Nm": 9.0}
-    return table, {"segmentation": {"hhi": hhi}}
+    return table, seg_cfg({"hhi": hhi})  # a section passing only hhi
 
 
 # ------------------------------------------------------------------ matching limits
@@ -1084,7 +1086,7 @@ def _ct_then_cr(force_rows, torque_rows, **kw):
             "conflict_reference": "trailing_quantile",
            "ct_force_threshold_N": 9.0, "cr_torque_threshold_Nm": 9.0,
            "min_duration_s": 0.3, "gap_close_s": 0.2, **kw}
-    return A.segment_trial(table, ["CT", "CR"], {"hhi": hhi}, "hhi")
+    return A.segment_trial(table, ["CT", "CR"], seg_cfg({"hhi": hhi}), "hhi")
 
 
 # ------------------------------------------------------------------ pHHI extent and dip split
@@ -1096,9 +1098,9 @@ def _hhi(n, dt, **cols):
 
 
 def _hhi_cfg(**kw):
-    return {**CFG["hhi"], "smoothing_s": 0.1, "baseline_window_s": 100.0,
-            "baseline_quantile": 0.0, "restrict_to_airborne": False,
-            "conflict_reference": "trailing_quantile", **kw}
+    return seg_hhi(**{"smoothing_s": 0.1, "baseline_window_s": 100.0,
+                      "baseline_quantile": 0.0, "restrict_to_airborne": False,
+                      "conflict_reference": "trailing_quantile", **kw})
 
 
 def _on(masks):
@@ -1140,11 +1142,25 @@ def test_a_duration_equal_to_min_duration_is_kept_up_to_rounding():
 
 
 # ------------------------------------------------------------------ config lookup, defaults
-def test_study_cfg_accepts_the_section_the_subsection_or_the_whole_config():
-    assert A._study_cfg({"segmentation": CFG}, "hhi") is CFG["hhi"]
-    assert A._study_cfg(CFG, "hri") is CFG["hri"]
-    assert A._study_cfg(CFG["hhi"], "hhi") is CFG["hhi"]
-    assert A._study_cfg(CFG["hri"], "hri") is CFG["hri"]
+def test_study_cfg_accepts_the_typed_section_or_its_study_part():
+    assert A._study_cfg(TCFG, "hhi") is TCFG.hhi
+    assert A._study_cfg(TCFG, "hri") is TCFG.hri
+    assert A._study_cfg(TCFG.hhi, "hhi") is TCFG.hhi
+    assert A._study_cfg(TCFG.hri, "hri") is TCFG.hri
+    with pytest.raises(TypeError, match="got SegmentationHri; .* its SegmentationHhi part"):
+        A._study_cfg(TCFG.hri, "hhi")
+    with pytest.raises(TypeError, match="got dict"):  # no dict: the stage takes the model
+        A._study_cfg(CFG, "hhi")
+
+
+def test_the_force_method_reading_a_key_the_events_rule_did_not_pass_names_it():
+    """``method: events`` passes only ``hri.method`` and ``hri.events``
+    (hapsal.plan.params.segmentation_keys): the force segmentation, which reads the other
+    hri keys, stops naming the first one it reads instead of using some default."""
+    passed = seg_cfg({"hri": {"method": "events", "events": CFG["hri"]["events"]}})
+    with pytest.raises(ConfigError, match="^" + re.escape(
+            "test: segmentation.hri.smoothing_s: not passed by the rule.")):
+        segment_trial(_hri_table(), ["WH"], passed, "hri")
 
 
 def test_detect_candidates_defaults_to_phhi():
@@ -1168,7 +1184,7 @@ def test_detect_candidates_names_an_unknown_study():
     # the pHRI subsection passes the key check (unknown studies are checked as pHRI)
     with pytest.raises(ValueError, match="^" + re.escape(
             "study='hrx': unknown study; use 'hhi' or 'hri'") + "$"):
-        A.detect_candidates(table, [], CFG["hri"], study="hrx")
+        A.detect_candidates(table, [], TCFG.hri, study="hrx")
 
 
 def test_segment_trial_clips_an_overlap_within_the_tolerance():

@@ -28,10 +28,11 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from io_data import io_section
+from io_data import io_section, typed_io
 from recorded_data import hapsal, recorded_hri_subject
-from segmentation_data import fake_readers
+from segmentation_data import fake_readers, seg_cfg, seg_events
 
+from hapsal.config import ConfigError
 from hapsal.io.schema import HapsalInputError
 from hapsal.segmentation import hri_events as H
 from hapsal.segmentation.agreement import agreement
@@ -67,7 +68,7 @@ def _trial() -> tuple[pd.DataFrame, dict]:
     return table, meta
 
 
-CFG = {"reaction_s": 0.35, "smoothing_s": 0.2}
+CFG = seg_events({"reaction_s": 0.35, "smoothing_s": 0.2})
 
 
 def test_parking_onset_is_found_from_the_position_where_the_robot_turned_proactive():
@@ -171,6 +172,7 @@ SEG_CFG = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text(
 
 
 CFG_2 = SEG_CFG["segmentation"]
+TCFG_2 = seg_cfg(CFG_2)
 
 
 REACT = CFG_2["hri"]["events"]["reaction_s"]
@@ -354,7 +356,7 @@ def test_robot_parking_onset_on_a_hand_worked_case():
 def test_wh_only_spans_the_trial():
     table, meta = _trial_2("TS1", 4.0, _still_then_move(), lambda t: 3.0 * _ramp(t, 0.3, 0.6),
                          _unit(START, "B"))
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("WH", 0.0)]
     assert seg["t_end"].iloc[-1] == pytest.approx(4.0, abs=DT_2)
     assert list(seg["method"]) == ["events"]
@@ -363,14 +365,14 @@ def test_wh_only_spans_the_trial():
 def test_cd_only_spans_the_trial():
     table, meta = _trial_2("TS3", 4.0, lambda t: 0 * t, lambda t: 0 * t, _unit(START, "B"),
                          lateral=lambda t: -6.0 * _ramp(t, 0.3, 0.8))
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("CD", 0.0)]
 
 
 def test_wh_then_cd_splits_at_the_switch_plus_reaction():
     table, meta = _trial_2("TS9", 5.0, _still_then_move(), lambda t: 3.0 * _ramp(t, 0.3, 0.6),
                          _unit(START, "B"), events={"target_switch_s": 1.2})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert [b for b, _ in _boundaries(seg)] == ["WH", "CD"]
     assert seg["t_start"].iloc[1] == pytest.approx(1.2 + REACT, abs=1e-9)
 
@@ -378,7 +380,7 @@ def test_wh_then_cd_splits_at_the_switch_plus_reaction():
 def test_cd_then_wh_splits_at_the_switch_plus_reaction():
     table, meta = _trial_2("TS15", 5.0, _still_then_move(), lambda t: 3.0 * _ramp(t, 0.3, 0.6),
                          _unit(START, "E"), events={"target_switch_s": 1.0})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("CD", 0.0), ("WH", round(1.0 + REACT, 6))]
 
 
@@ -386,7 +388,7 @@ def test_wh_cp_human_nearer_cp_starts_when_the_human_holds_back():
     # TS6: robot B, human C (nearer on the same line); the human starts parking at 1.5 s
     table, meta = _trial_2("TS6", 5.0, _human_nearer_speed(1.5), _human_nearer_forces(1.5),
                          _unit(START, "B"))
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert [b for b, _ in _boundaries(seg)] == ["WH", "CP"]
     assert seg["t_start"].iloc[1] == pytest.approx(1.5, abs=TOL_CP)
     assert seg["t_end"].iloc[-1] == pytest.approx(5.0, abs=DT_2)
@@ -396,7 +398,7 @@ def test_wh_cp_robot_nearer_cp_starts_when_the_object_slows_against_the_push():
     # TS5: robot B, human A (farther); a leading human (robot force mirrors it) is harmony
     speed, force = _robot_nearer(2.0)
     table, meta = _trial_2("TS5", 5.0, speed, force, _unit(START, "A"))
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert [b for b, _ in _boundaries(seg)] == ["WH", "CP"]
     assert seg["t_start"].iloc[1] == pytest.approx(2.0, abs=TOL_CP)
 
@@ -408,7 +410,7 @@ def test_cd_wh_cp_events_then_forces():
     table, meta = _trial_2("TS11", 5.0, speed, force, _unit(START, "D"),
                          lateral=lambda t: 6.0 * (_ramp(t, 0.2, 0.5) - _ramp(t, 1.1, 1.4)),
                          events={"target_switch_s": 1.0})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert [b for b, _ in _boundaries(seg)] == ["CD", "WH", "CP"]
     assert seg["t_start"].iloc[1] == pytest.approx(1.0 + REACT, abs=1e-9)
     assert seg["t_start"].iloc[2] == pytest.approx(2.4, abs=TOL_CP)
@@ -419,12 +421,12 @@ def test_follower_lead_in_is_harmony():
     table, meta = _trial_2("TS3", 4.0, lambda t: 0 * t, lambda t: 0 * t, _unit(START, "B"),
                          lateral=lambda t: -6.0 * _ramp(t, 0.7, 1.0),
                          events={"robot_proactive_s": [0.6]})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("WH", 0.0), ("CD", 0.6)]
     # a lead-in before a WH, CP unit merges with its WH; Q_START is the position at 0.6 s
     table, meta = _trial_2("TS6", 5.0, _human_nearer_speed(1.5), _human_nearer_forces(1.5),
                          _unit(START, "B"), events={"robot_proactive_s": [0.6]})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert [b for b, _ in _boundaries(seg)] == ["WH", "CP"]
     assert seg["t_start"].iloc[1] == pytest.approx(1.5, abs=TOL_CP)
 
@@ -433,7 +435,7 @@ def test_follower_switch_back_ends_the_conflict():
     table, meta = _trial_2("TS4", 4.0, lambda t: 0 * t, lambda t: 0 * t, _unit(START, "E"),
                          lateral=lambda t: 6.0 * _ramp(t, 0.2, 0.5),
                          events={"robot_follower_s": [2.5]})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("CD", 0.0), ("WH", 2.5)]
 
 
@@ -445,12 +447,12 @@ def test_mode_events_fall_back_to_the_ctrl_mode_log():
         del meta["events"][k]
     t = table["time"].to_numpy()
     mode = (t >= 0.8).astype(float)
-    seg = H.segment_trial_events(table, meta, CFG_2, ctrl_mode=(t, mode))
+    seg = H.segment_trial_events(table, meta, TCFG_2, ctrl_mode=(t, mode))
     assert _boundaries(seg) == [("WH", 0.0), ("CD", 0.8)]
     ev = seg.attrs["events"]
     assert ev.source["robot_proactive_s"] == "ctrl_mode" and ev.proactive_s == (0.8,)
     # no log at all: the training protocol's robot is proactive from the start
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("CD", 0.0)]
     assert seg.attrs["events"].source["robot_proactive_s"] == "assumed"
 
@@ -463,7 +465,7 @@ def test_parked_and_reached_fall_back_to_the_recording():
     end = table[["pos_x", "pos_y"]].to_numpy()[-1]
     meta["geometry"]["targets"] = {**TARGETS, "B": end.tolist()}
     meta["geometry"]["target_tolerance_m"] = 0.02
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     ev = seg.attrs["events"]
     assert ev.source["parked_s"] == "trial_end" and ev.parked_s == pytest.approx(5.0)
     assert ev.source["target_reached_s"] == "position"
@@ -471,7 +473,7 @@ def test_parked_and_reached_fall_back_to_the_recording():
     first_in = table["time"].to_numpy()[np.flatnonzero(d <= 0.02)[0]]
     assert ev.reached_s == pytest.approx(first_in)
     del meta["geometry"]["target_tolerance_m"]
-    assert H.segment_trial_events(table, meta, CFG_2).attrs["events"].reached_s is None
+    assert H.segment_trial_events(table, meta, TCFG_2).attrs["events"].reached_s is None
 
 
 def test_never_proactive_and_time_cap():
@@ -479,7 +481,7 @@ def test_never_proactive_and_time_cap():
     table, meta = _trial_2("TS11", 4.0, _still_then_move(), lambda t: 0 * t, _unit(START, "B"),
                          events={"robot_proactive_s": [], "target_switch_s": 1.0,
                                  "parked_s": None})
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert _boundaries(seg) == [("WH", 0.0)] and seg["t_end"].iloc[0] == pytest.approx(4.0)
     assert seg.attrs["missing"] == [(0, "CD"), (1, "WH"), (2, "CP")]
     assert seg.attrs["events"].source["parked_s"] == "trial_end"
@@ -490,7 +492,7 @@ def test_missing_conflict_is_reported_not_invented():
     table, meta = _trial_2("TS6", 4.0, _still_then_move(), lambda t: 0.0 * t,
                          _unit(START, "B"), seed=3)
     table[["F_H_x", "F_H_y", "F_R_x", "F_R_y"]] = 0.0
-    seg = H.segment_trial_events(table, meta, CFG_2)
+    seg = H.segment_trial_events(table, meta, TCFG_2)
     assert list(seg["behaviour"]) == ["WH"] and seg.attrs["missing"] == [(1, "CP")]
 
 
@@ -509,7 +511,7 @@ def test_bad_sidecar_is_one_line_naming_file_field_and_fix(scenario, events, fie
     table, meta = _trial_2(scenario, 4.0, _still_then_move(), lambda t: 0 * t,
                          _unit(START, "B"), events=events)
     with pytest.raises(HapsalInputError) as err:
-        H.segment_trial_events(table, meta, CFG_2, where="raw/hri/RT01/T01.json")
+        H.segment_trial_events(table, meta, TCFG_2, where="raw/hri/RT01/T01.json")
     msg = str(err.value)
     assert msg.startswith(f"raw/hri/RT01/T01.json: {field}: ") and text in msg
     assert "Fix: " in msg and "\n" not in msg
@@ -520,13 +522,13 @@ def test_wh_cp_needs_target_positions():
                          _unit(START, "B"))
     del meta["geometry"]
     with pytest.raises(HapsalInputError, match="geometry.targets: no position for target"):
-        H.segment_trial_events(table, meta, CFG_2, where="x.json")
+        H.segment_trial_events(table, meta, TCFG_2, where="x.json")
 
 
 @pytest.mark.parametrize("scenario", ["TS8", "TS11"])
 def test_twin_trial_with_known_events(scenario):
     table, meta, truth, ctrl = _twin_trial(scenario, 2101)
-    seg = H.segment_trial_events(table, meta, CFG_2, ctrl_mode=ctrl)
+    seg = H.segment_trial_events(table, meta, TCFG_2, ctrl_mode=ctrl)
     ev = seg.attrs["events"]
     expected = expected_sequence("hri", scenario)
     got = list(seg["behaviour"])
@@ -627,13 +629,13 @@ Q0 = np.array([1.0, 1.0])
 NEAR_X, FAR_Y = np.array([2.0, 1.0]), np.array([1.0, 3.0])
 
 
-def test_hri_method_reads_the_section_or_its_parts():
-    assert hri_method({"segmentation": {"hri": {"method": "auto"}}}) == "auto"
-    assert hri_method({"hri": {"method": "auto"}}) == "auto"
-    assert hri_method({"method": "auto"}) == "auto"
-    # method is required by the schema: left out, an error, not the code's "events"
-    for cfg in ({}, {"hri": {}}):
-        with pytest.raises(KeyError, match="method"):
+def test_hri_method_reads_the_section_or_its_hri_part():
+    assert hri_method(seg_cfg({"hri": {"method": "forces"}})) == "forces"
+    assert hri_method(seg_cfg({"hri": {"method": "events"}}).hri) == "events"
+    # method is required by the schema: left out, an error naming it, not the code's "events"
+    for cfg, key in ((seg_cfg({}), "hri"), (seg_cfg({"hri": {}}), "hri.method")):
+        with pytest.raises(ConfigError, match="^" + re.escape(
+                f"test: segmentation.{key}: not passed by the rule.")):
             hri_method(cfg)
 
 
@@ -679,11 +681,11 @@ def test_load_event_inputs_without_a_mode_log(monkeypatch, tmp_path, drop):
     assert ctrl is None and used == [spath, raw_path]
 
 
-def _recorded_io(folder: Path) -> dict:
+def _recorded_io(folder: Path):
     from hapsal.io.importspec import load_import_spec, subject_io
 
     spec = folder / "import.yaml"
-    return subject_io(io_section(), load_import_spec(spec, "hri"), spec)
+    return typed_io(subject_io(io_section(), load_import_spec(spec, "hri"), spec))
 
 
 def test_load_event_inputs_reads_a_recorded_trial_through_its_import_spec(tmp_path):
@@ -719,12 +721,20 @@ def test_load_event_inputs_needs_no_sidecar_with_the_scenario_in_the_import_spec
 
 def test_events_cfg_accepts_every_level_and_names_missing_keys():
     ev = CFG_3["hri"]["events"]
-    for cfg in ({"segmentation": CFG_3}, CFG_3, CFG_3["hri"], ev):
-        assert H._events_cfg(cfg) == ev
-    with pytest.raises(ValueError, match=_exact(
-            "config segmentation.hri.events: missing key(s) ['smoothing_s']; add them to "
-            "config/sections/segmentation.yaml (see the defaults shipped there)")):
-        H._events_cfg({"hri": {"events": {"reaction_s": 0.3}}})
+    seg = seg_cfg(CFG_3)
+    for cfg in (seg, seg.hri, seg.hri.events):
+        assert H._events_cfg(cfg) is seg.hri.events
+        assert H._events_cfg(cfg).as_dict() == ev
+    with pytest.raises(TypeError, match="got dict"):  # the stage takes the typed section
+        H._events_cfg(CFG_3)
+    partial = H._events_cfg(seg_cfg({"hri": {"events": {"reaction_s": 0.3}}}))
+    assert partial.reaction_s == 0.3
+    with pytest.raises(ConfigError, match=_exact(
+            "test: segmentation.hri.events.smoothing_s: not passed by the rule. Fix: add "
+            "'hri.events.smoothing_s' to the rule's stage_params('segmentation', ...) in "
+            "workflow/rules/, or run the stage by hand with --config FILE (the whole "
+            "config).")):
+        partial.smoothing_s  # noqa: B018
 
 
 def test_behaviour_units_after_a_wh_cp_pair():
@@ -970,5 +980,5 @@ def test_segment_trial_events_missing_columns_full_text():
     with pytest.raises(ValueError, match="^" + re.escape(
             "torque table: missing column(s) ['F_H_x', 'F_H_y', 'F_R_x', 'F_R_y']; the torque "
             "stage must write them (docs/data_formats.md, 'Torque table')") + "$"):
-        segment_trial_events(table, {"scenario": "TS1"}, {"events": {"reaction_s": 0.35,
-                                                                     "smoothing_s": 0.2}})
+        segment_trial_events(table, {"scenario": "TS1"},
+                             seg_events({"reaction_s": 0.35, "smoothing_s": 0.2}))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pandas as pd
 import pytest
-from segmentation_data import SEGMENTATION_CFG, constant_squeeze, squeeze_trial, with_couple
+from segmentation_data import SEG, constant_squeeze, squeeze_trial, with_couple
 
 from hapsal.segmentation.readings import READINGS, readings_agreement
 
@@ -15,7 +15,7 @@ def hand_made():
     # a lateral 12-N push-against-hold on a constant squeeze, the truth's CT 8.0-9.5 s
     table = with_couple(squeeze_trial(constant_squeeze), lateral_N=12.0)
     truth = pd.DataFrame({"t_start": [8.0], "t_end": [9.5], "behaviour": ["CT"]})
-    return SEGMENTATION_CFG, table, truth
+    return SEG, table, truth
 
 
 def test_each_reading_segments_the_same_trial_and_pools_its_own_agreement(hand_made):

@@ -11,9 +11,10 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from segmentation_data import fake_readers, write_annotation
+from segmentation_data import fake_readers, seg_cfg, write_annotation
 
 import hapsal.io.readers as readers
+from hapsal.config import ConfigError
 from hapsal.segmentation import stage as stage_mod
 from hapsal.segmentation.stage import segment_diagnostics, segment_trial_files, uses_events
 
@@ -27,7 +28,8 @@ from hapsal.segmentation.stage import segment_diagnostics, segment_trial_files, 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-CFG = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())["segmentation"]
+CFG = seg_cfg(yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
+    "segmentation"])
 
 
 FS = 125.0
@@ -53,12 +55,13 @@ def _hri_meta(proactive):
 
 # ------------------------------------------------------------------ method choice
 def test_uses_events_only_for_hri_with_the_events_method():
-    with pytest.raises(KeyError, match="method"):  # required: no code default (issue 24)
-        uses_events("hri", {})
-    assert uses_events("hri", {"hri": {"method": "events"}}) is True
-    assert uses_events("hri", {"segmentation": {"hri": {"method": "auto"}}}) is False
-    assert uses_events("hri", {"method": "auto"}) is False  # the hri subsection itself
-    assert uses_events("hhi", {"hri": {"method": "events"}}) is False
+    with pytest.raises(ConfigError, match=re.escape(  # required: no code default (issue 24)
+            "test: segmentation.hri.method: not passed by the rule")):
+        uses_events("hri", seg_cfg({"hri": {}}))
+    assert uses_events("hri", seg_cfg({"hri": {"method": "events"}})) is True
+    assert uses_events("hri", seg_cfg({"hri": {"method": "forces"}})) is False
+    assert uses_events("hhi", seg_cfg({"hri": {"method": "events"}})) is False
+    assert uses_events("hhi", seg_cfg({})) is False  # pHHI reads no hri key
 
 
 def test_segment_diagnostics_of_an_empty_segmentation():
@@ -107,7 +110,7 @@ def test_segment_trial_files_events_branch_logs_missing(monkeypatch, tmp_path, c
     del meta["trial"]  # the raw file's stem names the trial then
     fake_readers(monkeypatch, meta, None)
     with caplog.at_level(logging.INFO, logger="hapsal.segmentation.stage"):
-        seg, _ = segment_trial_files("hri", {"segmentation": CFG}, torque,
+        seg, _ = segment_trial_files("hri", CFG, torque,
                                      {"scenario": "TS3"}, raw_path=tmp_path / "T09.parquet")
     assert seg["behaviour"].tolist() == ["WH"]
     assert seg.attrs["missing"] == [(0, "CD")]
@@ -135,7 +138,7 @@ def test_segment_trial_files_force_pattern_branch(monkeypatch, tmp_path, caplog)
         return seg
 
     monkeypatch.setattr(stage_mod, "segment_trial", fake_segment_trial)
-    cfg = {"hhi": {}, "hri": {"method": "events"}}
+    cfg = seg_cfg({"hhi": {}, "hri": {"method": "events"}})
     with caplog.at_level(logging.INFO, logger="hapsal.segmentation.stage"):
         seg, inputs = segment_trial_files("hhi", cfg, torque, {"scenario": "Sc1",
                                                                "trial": "T02"})
@@ -298,12 +301,12 @@ def test_segment_trial_files_annotation_wins_and_bad_scenario_is_named(tmp_path)
     ann = tmp_path / "T01.annotation.csv"
     ann.write_text("t_start,t_end,behaviour\n0.0,1.0,HT\n1.5,2.0,CR\n")
     torque = _hri_torque(tmp_path)  # only its time column is read
-    seg, inputs = segment_trial_files("hhi", {}, torque, {"scenario": "Sc1"}, ann)
+    seg, inputs = segment_trial_files("hhi", seg_cfg({}), torque, {"scenario": "Sc1"}, ann)
     assert list(seg["behaviour"]) == ["HT", "CR"] and set(seg["method"]) == {"annotation"}
     assert inputs == [torque, ann]
     assert segment_diagnostics(seg) == {"method": "annotation", "segments_found": 2}
     with pytest.raises(ValueError, match=r"t.parquet: scenario 'ES9' is not a hhi scenario"):
-        segment_trial_files("hhi", {}, "t.parquet", {"scenario": "ES9"}, ann)
+        segment_trial_files("hhi", seg_cfg({}), "t.parquet", {"scenario": "ES9"}, ann)
 
 
 def test_segment_diagnostics_lists_dropped_and_missing():

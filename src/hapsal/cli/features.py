@@ -20,10 +20,11 @@ def cmd_features(args: argparse.Namespace) -> None:
     cfg = _section(args, "features")
     trials = ((pd.read_parquet(t), pd.read_csv(s), _read_json(Path(t).with_suffix(".json")))
               for t, s in zip(args.torque, args.segments, strict=True))
-    out, rates = build_labelled_table(trials, PARTNERS[args.study], cfg["eps"], where=args.out)
+    out, rates = build_labelled_table(trials, PARTNERS[args.study], cfg.eps, where=args.out)
     # Each trial keeps its recorded rate; the dataset stage reads it from here.
     write_parquet(out, args.out, metadata={"sample_rate_hz": rates})
-    write_provenance(args.out, list(args.torque) + list(args.segments), cfg, "features")
+    write_provenance(args.out, list(args.torque) + list(args.segments), cfg.as_dict(),
+                     "features")
 
 
 def cmd_import_features(args: argparse.Namespace) -> None:
@@ -34,7 +35,7 @@ def cmd_import_features(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
 
     io_cfg = _subject_io(args)
-    subj = io_cfg.get("subject") or {}
+    subj = getattr(io_cfg, "subject", None) or {}  # the subject's import.yaml block
     scenarios = {**dict(t.split(":") for t in args.trials), **(subj.get("scenarios") or {})}
     table, rates = import_feature_subject(
         args.inputs, args.subject, scenarios, subj.get("features"), args.classes,
@@ -45,7 +46,7 @@ def cmd_import_features(args: argparse.Namespace) -> None:
     spec = subj.get("import_spec")
     inputs = list(args.inputs) + [str(p) for p in extra if p.is_file()] + (
         [spec] if spec and Path(spec).is_file() else [])
-    write_provenance(args.out, inputs, io_cfg, "import_features")
+    write_provenance(args.out, inputs, io_cfg.as_dict(), "import_features")
 
 
 def cmd_dataset(args: argparse.Namespace) -> None:

@@ -58,7 +58,7 @@ def cmd_segment(args: argparse.Namespace) -> None:
         write_csv(seg, out_path)
         # the Q_START reading shapes the event segments: record it beside the diagnostics
         q0 = {"q_start": args.q_start} if uses_events(args.study, cfg) else {}
-        write_provenance(out_path, inputs, cfg, "segment",
+        write_provenance(out_path, inputs, cfg.as_dict(), "segment",
                          extra={"segmentation": segment_diagnostics(seg), **q0})
 
 
@@ -111,7 +111,8 @@ def cmd_segmentation_readings(args: argparse.Namespace) -> None:
                pd.read_csv(g), t) for t, g in zip(args.torque, args.truth, strict=True))
     table = readings_agreement(trials, cfg, args.classes)
     write_csv(table, args.out)
-    write_provenance(args.out, [*args.torque, *args.truth], cfg, "segmentation-readings")
+    write_provenance(args.out, [*args.torque, *args.truth], cfg.as_dict(),
+                     "segmentation-readings")
 
 
 def cmd_matched_sequences(args: argparse.Namespace) -> None:

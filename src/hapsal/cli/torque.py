@@ -22,7 +22,7 @@ def cmd_torque(args: argparse.Namespace) -> None:
     # Validate every input before writing anything, so a bad trial leaves no outputs.
     loaded = [load_trial(Path(raw_path), args.study, io_cfg, args.subject)
               for raw_path, _ in pairs]
-    spec = (io_cfg.get("subject") or {}).get("import_spec")
+    spec = (getattr(io_cfg, "subject", None) or {}).get("import_spec")
     for (raw_path, out_path), (raw, meta) in zip(pairs, loaded, strict=True):
         table, side = torque_trial(raw, meta, partners)
         write_parquet(table, out_path)
@@ -32,7 +32,8 @@ def cmd_torque(args: argparse.Namespace) -> None:
         # what gap_policy: interpolate filled in (0 samples when nothing was bridged)
         bridged = interpolation_summary(meta.get("interpolated_gaps") or [])
         bridged.pop("gaps")
-        write_provenance(out_path, inputs, io_cfg, "torque", extra={"interpolated": bridged})
+        write_provenance(out_path, inputs, io_cfg.as_dict(), "torque",
+                         extra={"interpolated": bridged})
 
 
 def add_commands(sub) -> None:

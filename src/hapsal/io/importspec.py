@@ -15,12 +15,22 @@ import copy
 from collections.abc import Mapping
 from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from hapsal.config import safe_load_yaml, schema_dir
-from hapsal.io.schema import CTRL_PREFIX, KNOWN_SCENARIOS, PARTNERS, input_error, required_columns
+from hapsal.io.schema import (
+    CTRL_PREFIX,
+    KNOWN_SCENARIOS,
+    PARTNERS,
+    input_error,
+    present,
+    required_columns,
+)
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Io
 
 __all__ = [
     "SPEC_FILENAME",
@@ -137,6 +147,8 @@ def subject_io(io_cfg: Mapping[str, Any], spec: Mapping[str, Any] | None,
     spec's study, ``orientation`` is replaced, the policies and ``checks`` are updated, and
     the per-subject keys (:data:`SUBJECT_KEYS`) go under ``subject`` together with
     ``import_spec`` (the file). Without a spec the global section is returned unchanged.
+    Works on the validated io mapping (what the workflow passes as the subject's io); a
+    stage types the result (:func:`hapsal.config.typed`) before reading it.
     """
     out = copy.deepcopy(dict(io_cfg))
     if not spec:
@@ -165,15 +177,16 @@ def subject_io(io_cfg: Mapping[str, Any], spec: Mapping[str, Any] | None,
     return out
 
 
-def sidecar_defaults(io_cfg: Mapping[str, Any], study: str, trial_path: str | Path,
+def sidecar_defaults(io_cfg: Io, study: str, trial_path: str | Path,
                      subject: str | None = None) -> dict:
     """Values a trial's sidecar may leave out (see :func:`hapsal.io.readers.read_sidecar`).
 
-    From the subject's import spec (``io_cfg["subject"]``): study, sample_rate_hz and the
-    trial's scenario (``scenarios[<file stem>]``); from ``io.sensors.<study>``: the sensor
-    geometry; and the subject id given by the pipeline.
+    From the subject's import spec (the typed io's ``subject`` block, a recorded subject's
+    only): study, sample_rate_hz and the trial's scenario (``scenarios[<file stem>]``); from
+    ``io.sensors.<study>``: the sensor entries (by partner, the fields given); and the
+    subject id given by the pipeline.
     """
-    subj = io_cfg.get("subject") or {}
+    subj = getattr(io_cfg, "subject", None) or {}
     stem = Path(trial_path).name.split(".")[0]
     out: dict[str, Any] = {"subject": subject, "trial": stem,
                            "import_spec": subj.get("import_spec")}
@@ -181,8 +194,11 @@ def sidecar_defaults(io_cfg: Mapping[str, Any], study: str, trial_path: str | Pa
         out["study"] = study
         out["sample_rate_hz"] = subj.get("sample_rate_hz")
         out["scenario"] = (subj.get("scenarios") or {}).get(stem)
-    sensors = (io_cfg.get("sensors") or {}).get(study) or {}
-    out["sensors"] = {k: v for k, v in sensors.items() if isinstance(v, Mapping)}
+    # a typed part iterates as (name, value) in the config's key order, absent ones MISSING
+    sensors = present(getattr(io_cfg.sensors, study))
+    out["sensors"] = {} if sensors is None else {
+        partner: {k: v for k, v in entry if present(v) is not None}
+        for partner, entry in sensors if present(entry) is not None}
     return out
 
 

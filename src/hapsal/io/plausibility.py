@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -35,7 +35,11 @@ from hapsal.io.schema import (
     RATE_RANGE_HZ,
     SENSOR_CALIBRATIONS,
     input_error,
+    present,
 )
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Checks, IoHhiSensors, IoHriSensors, IoSensor
 
 __all__ = [
     "CHECK_POLICIES",
@@ -67,13 +71,15 @@ DEFAULT_CHECKS: dict[str, Any] = {
 }
 
 
-def _merged_checks(checks: Mapping[str, Any] | None) -> dict[str, dict]:
+def _merged_checks(checks: Checks | None) -> dict[str, dict]:
+    """:data:`DEFAULT_CHECKS` updated by the typed ``io.checks`` (the keys it gives)."""
     out = {k: dict(v) for k, v in DEFAULT_CHECKS.items()}
-    for name, value in (checks or {}).items():
-        if name not in out or not isinstance(value, Mapping):
-            raise input_error(None, f"io.checks.{name}", f"unknown check or not a mapping "
-                              f"({value!r})", f"use the keys of {sorted(DEFAULT_CHECKS)}")
-        out[name].update(value)
+    if checks is not None:
+        for name in out:
+            value = present(getattr(checks, name))
+            if value is None:
+                continue
+            out[name].update((k, v) for k, v in value if present(v) is not None)
     for name, value in out.items():
         if value["policy"] not in CHECK_POLICIES:
             raise input_error(None, f"io.checks.{name}.policy", f"{value['policy']!r} is "
@@ -94,19 +100,19 @@ def _vec3(value: Any, path: PathLike, field: str) -> np.ndarray:
 
 
 def sensor_limits(
-    sensor: Mapping[str, Any] | None, default: Mapping[str, Any] | None, study: str,
+    sensor: Mapping[str, Any] | None, default: IoSensor | None, study: str,
     partner: str, path: PathLike = None,
 ) -> tuple[np.ndarray, np.ndarray, str]:
     """Calibrated range of one sensor -> (|F| limits (3,) N, |tau| limits (3,) N*m, source).
 
-    The trial's sidecar entry ``sensors.<K>`` wins over ``default`` (the subject's import
-    spec / ``io.sensors.<study>.<K>``); in each, explicit ``range_force_n`` and
-    ``range_torque_nm`` win over a named ``calibration`` (a key of
+    The trial's sidecar entry ``sensors.<K>`` (a mapping) wins over ``default`` (the typed
+    ``io.sensors.<study>.<K>``, merged with the subject's import spec); in each, explicit
+    ``range_force_n`` and ``range_torque_nm`` win over a named ``calibration`` (a key of
     :data:`~hapsal.io.schema.SENSOR_CALIBRATIONS`). Without either,
     :data:`~hapsal.io.schema.DEFAULT_CALIBRATION` of the study applies.
     """
-    for where, entry in (("sidecar sensors", sensor), ("io.sensors", default)):
-        entry = dict(entry or {})
+    for where, entry in (("sidecar sensors", dict(sensor or {})),
+                         ("io.sensors", _given_fields(default))):
         field = f"{where}.{partner}"
         if "range_force_n" in entry or "range_torque_nm" in entry:
             if not ("range_force_n" in entry and "range_torque_nm" in entry):
@@ -126,6 +132,12 @@ def sensor_limits(
     name = DEFAULT_CALIBRATION[study]
     force, torque = SENSOR_CALIBRATIONS[name]
     return np.array(force), np.array(torque), f"ATI {name} (default)"
+
+
+def _given_fields(model: IoSensor | None) -> dict[str, Any]:
+    """The fields a typed config part gives (absent optional ones left out), by name: the
+    same reading as a sidecar's entry."""
+    return {} if model is None else {k: v for k, v in model if present(v) is not None}
 
 
 # ----------------------------------------------------------------------------- checks
@@ -256,48 +268,50 @@ def check_rest_tilt(frame: pd.DataFrame, window_s: float, max_deg: float,
 
 def run_checks(
     frame: pd.DataFrame, meta: Mapping[str, Any], study: str, path: PathLike,
-    checks: Mapping[str, Any] | None, sensor_defaults: Mapping[str, Any] | None = None,
+    checks: Checks | None, sensor_defaults: IoHhiSensors | IoHriSensors | None = None,
     time_from_rate: bool = False,
 ) -> list[str]:
     """Run every plausibility check on a canonical SI frame; return the warnings.
 
-    ``meta`` is the trial's sidecar (``sample_rate_hz``, ``sensors``); ``sensor_defaults``
-    is ``io.sensors.<study>`` merged with the import spec. ``time_from_rate`` skips the
+    ``meta`` is the trial's sidecar (``sample_rate_hz``, ``sensors``); ``checks`` the typed
+    ``io.checks`` (:data:`DEFAULT_CHECKS` fill what it leaves out); ``sensor_defaults`` the
+    typed ``io.sensors.<study>`` merged with the import spec. ``time_from_rate`` skips the
     time-gap check (time derived from the rate has none). Raises on the first failing
     check whose policy is ``error``.
     """
-    cfg = _merged_checks(checks)
+    merged = _merged_checks(checks)  # io.checks over DEFAULT_CHECKS, a plain mapping
     warnings: list[str] = []
 
     def apply(name: str, problem: Problem) -> None:
         if problem is None:
             return
         err = input_error(path, *problem)
-        if cfg[name]["policy"] == "error":
+        if merged[name]["policy"] == "error":
             raise err
         warnings.append(str(err))
 
     t = frame["time"].to_numpy(dtype=np.float64)
     rate = float(meta["sample_rate_hz"])
-    on = {name: cfg[name]["policy"] != "off" for name in cfg}
+    on = {name: merged[name]["policy"] != "off" for name in merged}
     if on["sample_rate"]:
-        sr = cfg["sample_rate"]
+        sr = merged["sample_rate"]
         apply("sample_rate", check_sample_rate_range(rate, sr["min_hz"], sr["max_hz"]))
     if on["min_duration"]:
-        apply("min_duration", check_min_duration(t, float(cfg["min_duration"][study])))
+        apply("min_duration", check_min_duration(t, float(merged["min_duration"][study])))
     if on["time_gap"] and not time_from_rate:
-        apply("time_gap", check_time_gaps(t, rate, int(cfg["time_gap"]["max_samples"])))
+        apply("time_gap", check_time_gaps(t, rate, int(merged["time_gap"]["max_samples"])))
     if on["rest_tilt"] and study == "hhi":
-        rt = cfg["rest_tilt"]
+        rt = merged["rest_tilt"]
         apply("rest_tilt", check_rest_tilt(frame, float(rt["window_s"]), float(rt["max_deg"]),
                                            meta.get("orientation")))
     if on["range"] or on["saturation"]:
         sensors = meta.get("sensors") or {}
-        defaults = sensor_defaults or {}
-        sat = cfg["saturation"]
+        sat = merged["saturation"]
         for partner in PARTNERS[study]:
+            default = (None if sensor_defaults is None
+                       else present(getattr(sensor_defaults, partner)))
             force, torque, source = sensor_limits(
-                sensors.get(partner), defaults.get(partner), study, partner, path)
+                sensors.get(partner), default, study, partner, path)
             for axis in FT_AXES:
                 col = f"{partner}_{axis}"
                 v = frame[col].to_numpy(dtype=np.float64)

@@ -24,7 +24,7 @@ import json
 import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
@@ -37,8 +37,12 @@ from hapsal.io.schema import (
     PARTNERS,
     UNIT_TABLE,
     input_error,
+    present,
     required_columns,
 )
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Io
 
 __all__ = [
     "READERS",
@@ -624,23 +628,20 @@ def _resolve_units(sidecar_units, config_units, column_map, study: str, path: Pa
 
 
 # --------------------------------------------------------------------------- trial
-def _cfg_section(io_cfg: Mapping[str, Any], key: str, study: str) -> dict:
-    section = io_cfg.get(key) or {}
-    if not isinstance(section, Mapping):
-        raise input_error(None, f"io.{key}", "must be a mapping per study", "fix config")
-    value = section.get(study) or {}
-    if not isinstance(value, Mapping):
-        raise input_error(None, f"io.{key}.{study}", "must be a mapping", "fix config")
-    return dict(value)
+def _per_study(part: Any, study: str) -> Any:
+    """``io.<part>.<study>`` of the typed io (column_map, units, orientation, sensors); None
+    when the config leaves the study out."""
+    return present(getattr(part, study))
 
 
-def _orientation_spec(meta: Mapping[str, Any], io_cfg: Mapping[str, Any], study: str,
+def _orientation_spec(meta: Mapping[str, Any], io_cfg: Io, study: str,
                       spath: Path) -> tuple[str, list[str] | None]:
     """Orientation format and recorded columns: sidecar ``orientation`` > io / import spec."""
     spec = meta.get("orientation")
     where = spath
     if spec is None:
-        spec = _cfg_section(io_cfg, "orientation", study)
+        orient = _per_study(io_cfg.orientation, study)
+        spec = {} if orient is None else {k: v for k, v in orient if present(v) is not None}
         where = None
     if not isinstance(spec, Mapping):
         raise input_error(where, "orientation", f"must be a mapping, got {spec!r}",
@@ -654,22 +655,23 @@ def _orientation_spec(meta: Mapping[str, Any], io_cfg: Mapping[str, Any], study:
     return fmt, cols
 
 
-def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
+def load_trial(path: Path, study: str, io_cfg: Io,
                subject: str | None = None) -> tuple[pd.DataFrame, dict]:
     """Read, map, convert and validate one raw trial -> (canonical frame, meta).
 
     Steps: :func:`read_table`; :func:`read_sidecar` (missing keys filled from the subject's
     import spec, :func:`hapsal.io.importspec.sidecar_defaults`); the orientation converted
     to ``rot_x rot_y rot_z`` (:mod:`hapsal.io.orientation`); :func:`apply_column_map` with
-    ``io_cfg["column_map"][study]``; ``time`` derived as ``row / sample_rate_hz`` when the
+    ``io_cfg.column_map.<study>``; ``time`` derived as ``row / sample_rate_hz`` when the
     import spec says ``time_source: sample_rate``; required channels present; units from the
-    sidecar or ``io_cfg["units"][study]`` converted to SI;
-    :func:`hapsal.io.validate.validate_trial` with ``gap_policy`` (default ``"error"``),
-    ``max_gap_samples`` (5) and ``rate_tolerance`` (0.01); then the plausibility checks
-    (:func:`hapsal.io.plausibility.run_checks`, ``io_cfg["checks"]``). ``io_cfg`` is the
-    ``io:`` config section, merged with the subject's ``import.yaml``
-    (:func:`hapsal.io.importspec.subject_io`). ``subject`` (the subject sheet's id) must
-    match the sidecar's ``subject`` if it has one.
+    sidecar or ``io_cfg.units.<study>`` converted to SI;
+    :func:`hapsal.io.validate.validate_trial` with ``gap_policy``, ``max_gap_samples`` and
+    ``rate_tolerance``; then the plausibility checks
+    (:func:`hapsal.io.plausibility.run_checks`, ``io_cfg.checks``). ``io_cfg`` is the typed
+    ``io`` section (:class:`~hapsal.config_models.Io`), merged with the subject's
+    ``import.yaml`` (:func:`hapsal.io.importspec.subject_io`, then
+    :func:`hapsal.config.typed`; its ``subject`` block is a plain mapping). ``subject``
+    (the subject sheet's id) must match the sidecar's ``subject`` if it has one.
 
     The frame is float64 with canonical columns (``ctrl_*`` last, pHRI only). ``meta`` is
     the sidecar with ``units`` set to the canonical units and ``units_declared`` (the
@@ -684,18 +686,18 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
     from hapsal.io.orientation import EULER_COLUMNS, orientation_to_euler
 
     path = Path(path)
-    # not copied into a plain dict: a rule's PassedSection stays strict, so a key the rule
-    # did not pass is a one-line error naming it (docs/stage_params.md)
-    io_cfg = io_cfg if io_cfg is not None else {}
+    # typed io: a key the rule did not pass is a one-line error naming it when read
+    # (docs/stage_params.md); `subject` (a recorded subject's import.yaml block) is optional
+    subj = getattr(io_cfg, "subject", None) or {}
     required_columns(study)  # validates study
-    df = read_table(path, (io_cfg.get("subject") or {}).get("csv"))
+    df = read_table(path, subj.get("csv"))
     meta, origins = _read_sidecar(path, sidecar_defaults(io_cfg, study, path, subject))
     spath = sidecar_path(path)
     _check_identity(meta, path, spath, study, subject)
     fmt, orient_cols = _orientation_spec(meta, io_cfg, study, spath)
     df, orient_used = orientation_to_euler(df, fmt, orient_cols, path)
-    column_map = _cfg_section(io_cfg, "column_map", study)
-    time_source = (io_cfg.get("subject") or {}).get("time_source", "column")
+    column_map = dict(_per_study(io_cfg.column_map, study) or {})
+    time_source = subj.get("time_source", "column")
     _check_mapped_columns(df, column_map, path, origins, time_source)
     mapped = apply_column_map(df, column_map, path, study=study)
     dropped_time = []
@@ -703,7 +705,7 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
         mapped, dropped_time = _time_from_rate(mapped, column_map, meta["sample_rate_hz"])
     _validate.check_required_columns(mapped, study, path, fix=_map_fix(origins, study))
     declared, unit_where = _resolve_units(
-        meta["units"], _cfg_section(io_cfg, "units", study), column_map, study, spath,
+        meta["units"], dict(_per_study(io_cfg.units, study) or {}), column_map, study, spath,
         fixed={
             **({"time": "s"} if time_source == "sample_rate" else {}),
             # Quaternions and matrices are unit-free; their Euler angles come out in rad.
@@ -723,14 +725,14 @@ def load_trial(path: Path, study: str, io_cfg: Mapping[str, Any],
     channels = [c for c in required_columns(study) if c != "time"]
     # Strict reads: io.schema.yaml requires these keys and the rule passes the whole io
     # section, so a missing one is a ConfigError naming it, not a code default (issue 24).
-    policy, max_gap = io_cfg["gap_policy"], io_cfg["max_gap_samples"]
-    tol = float(io_cfg["rate_tolerance"])
+    policy, max_gap = io_cfg.gap_policy, io_cfg.max_gap_samples
+    tol = float(io_cfg.rate_tolerance)
     frame = _validate.validate_trial(converted, out_meta, study, path, policy, max_gap, tol)
     out_meta["interpolated_gaps"] = (_nonfinite_gaps(converted[channels], path)
                                      if policy == "interpolate" else [])
     out_meta["warnings"] = plausibility.run_checks(
-        frame, out_meta, study, path, io_cfg["checks"],
-        _cfg_section(io_cfg, "sensors", study), time_from_rate=time_source == "sample_rate",
+        frame, out_meta, study, path, io_cfg.checks,
+        _per_study(io_cfg.sensors, study), time_from_rate=time_source == "sample_rate",
     )
     return frame, out_meta
 

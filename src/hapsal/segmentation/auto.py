@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -49,42 +50,30 @@ from hapsal.protocol import (  # noqa: F401
     expected_sequence,
 )
 
+if TYPE_CHECKING:
+    from hapsal.config_models import Segmentation, SegmentationHhi, SegmentationHri
+
 SEGMENT_COLUMNS = ["t_start", "t_end", "behaviour", "method"]
 
 log = logging.getLogger(__name__)
 
-_HHI_KEYS = (
-    "smoothing_s", "rest_window_s", "lift_height_m", "restrict_to_airborne",
-    "ht_speed_threshold_m_s", "hr_yaw_rate_threshold_rad_s",
-    "ct_force_threshold_N", "ct_max_speed_m_s", "cr_torque_threshold_Nm",
-    "cr_max_yaw_rate_rad_s", "ct_onset_force_N", "cr_onset_torque_Nm",
-    "ct_max_excursion_m", "cr_max_excursion_rad", "conflict_reference", "reference_s",
-    "release_fraction", "release_window_s", "baseline_window_s", "baseline_quantile",
-    "split_dip_ratio", "min_duration_s", "gap_close_s", "overlap_tolerance_s",
-    "sequence_alternatives",
-)
-_HRI_KEYS = (
-    "smoothing_s", "wh_speed_threshold_m_s", "direction_min_speed_m_s",
-    "cd_force_threshold_N", "cp_force_threshold_N", "cp_after_peak_fraction",
-    "cp_window_before_stop_s",
-    "stop_speed_m_s", "min_duration_s", "gap_close_s", "overlap_tolerance_s",
-)
-
 
 # --------------------------------------------------------------------------- helpers
-def _study_cfg(cfg: dict, study: str) -> dict:
-    """Accept the whole ``segmentation`` section, or its ``hhi``/``hri`` subsection."""
-    if "segmentation" in cfg:
-        cfg = cfg["segmentation"]
-    sub = cfg.get(study, cfg)
-    keys = _HHI_KEYS if study == "hhi" else _HRI_KEYS
-    missing = [k for k in keys if k not in sub]
-    if missing:
-        raise ValueError(
-            f"config segmentation.{study}: missing key(s) {missing}; add them to "
-            f"config/sections/segmentation.yaml (see the defaults shipped there)"
-        )
-    return sub
+def _study_cfg(cfg: Segmentation | SegmentationHhi | SegmentationHri,
+               study: str) -> SegmentationHhi | SegmentationHri:
+    """The study's part of the ``segmentation`` section (:class:`Segmentation`), or that
+    part itself when given (:class:`SegmentationHhi` / :class:`SegmentationHri`). A key the
+    rule did not pass is a :class:`hapsal.config.ConfigError` naming it when it is read."""
+    from hapsal.config_models import Segmentation, SegmentationHhi, SegmentationHri
+
+    if isinstance(cfg, Segmentation):
+        return getattr(cfg, study)
+    want = SegmentationHhi if study == "hhi" else SegmentationHri
+    if not isinstance(cfg, want):
+        raise TypeError(f"segmentation config for study {study!r}: got "
+                        f"{type(cfg).__name__}; pass the typed segmentation section "
+                        f"(hapsal.config.typed) or its {want.__name__} part")
+    return cfg
 
 
 def _require_columns(table: pd.DataFrame, cols: list[str], what: str) -> None:
@@ -370,7 +359,8 @@ def mask_to_episodes(
 
 
 # --------------------------------------------------------------------------- step 1
-def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> dict:
+def hhi_candidate_masks(table: pd.DataFrame, cfg: SegmentationHhi,
+                        expected: list[str]) -> dict:
     """Per-sample candidate masks for HT, HR, CT, CR (pHHI, Section 2.1.5).
 
     * HT: world horizontal (Y, Z) speed of the centre of mass > ``ht_speed_threshold_m_s``.
@@ -389,12 +379,12 @@ def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
     """
     cols = ["time", "pos_x", "pos_y", "pos_z", "rot_x",
             "F_E_y", "F_E_z", "F_S_y", "F_S_z", "tau_E_x", "tau_S_x"]
-    if cfg.get("conflict_axes") == "horizontal":  # the couple of the handle forces
+    if cfg.conflict_axes == "horizontal":  # the couple of the handle forces
         cols += ["tau_c_E_x", "tau_c_S_x"]
     _require_columns(table, cols, "pHHI segmentation")
     time = table["time"].to_numpy(float)
     dt = _sample_period(time)
-    n_s = _n(cfg["smoothing_s"], dt)
+    n_s = _n(cfg.smoothing_s, dt)
     v_y = _rate(table["pos_y"].to_numpy(float), time, n_s)
     v_z = _rate(table["pos_z"].to_numpy(float), time, n_s)
     speed = np.hypot(v_y, v_z)
@@ -404,22 +394,22 @@ def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
         return _smooth(table[c].to_numpy(float), n_s)
 
     air = _airborne(table, time, n_s, cfg)
-    ht = air & (speed > cfg["ht_speed_threshold_m_s"])
-    hr = air & (yaw_rate > cfg["hr_yaw_rate_threshold_rad_s"])
+    ht = air & (speed > cfg.ht_speed_threshold_m_s)
+    hr = air & (yaw_rate > cfg.hr_yaw_rate_threshold_rad_s)
     pose = {
         "yaw": _smooth(np.unwrap(table["rot_x"].to_numpy(float)), n_s),
         "y": _smooth(table["pos_y"].to_numpy(float), n_s),
         "z": _smooth(table["pos_z"].to_numpy(float), n_s),
     }
-    static_t = speed < cfg["ct_max_speed_m_s"]
-    static_r = yaw_rate < cfg["cr_max_yaw_rate_rad_s"]
-    conflicts = (_hhi_conflicts_held_state if cfg["conflict_reference"] == "held_state"
+    static_t = speed < cfg.ct_max_speed_m_s
+    static_r = yaw_rate < cfg.cr_max_yaw_rate_rad_s
+    conflicts = (_hhi_conflicts_held_state if cfg.conflict_reference == "held_state"
                  else _hhi_conflicts_trailing_quantile)
     ct, cr = conflicts(sm, time, dt, air, ht, hr, static_t, static_r, pose, cfg)
 
     # Consecutive same-kind behaviours in the table (e.g. HT, HT) need the dip split.
     repeats = {a for a, b in zip(expected, expected[1:], strict=False) if a == b}
-    ratio = float(cfg["split_dip_ratio"])
+    ratio = float(cfg.split_dip_ratio)
     if "HT" in repeats:
         ht = _split_at_dips(ht, speed, ratio)
     if "HR" in repeats:
@@ -427,45 +417,46 @@ def hhi_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
     return {"HT": ht, "HR": hr, "CT": ct, "CR": cr}
 
 
-def _airborne(table: pd.DataFrame, time: np.ndarray, n_s: int, cfg: dict) -> np.ndarray:
+def _airborne(table: pd.DataFrame, time: np.ndarray, n_s: int,
+              cfg: SegmentationHhi) -> np.ndarray:
     """Samples with the object lifted (``pos_x`` above its rest level, the median over the
     first ``rest_window_s``, by ``lift_height_m``); all samples if ``restrict_to_airborne``
     is false. Grasping, lift-off and put-down are thus never candidates."""
-    if not cfg["restrict_to_airborne"]:
+    if not cfg.restrict_to_airborne:
         return np.ones(time.size, bool)
     pos_x = table["pos_x"].to_numpy(float)
-    rest = np.median(pos_x[time <= time[0] + float(cfg["rest_window_s"])])
-    return _smooth(pos_x, n_s) - rest > float(cfg["lift_height_m"])
+    rest = np.median(pos_x[time <= time[0] + float(cfg.rest_window_s)])
+    return _smooth(pos_x, n_s) - rest > float(cfg.lift_height_m)
 
 
 def _hhi_conflicts_held_state(sm, time, dt, air, ht, hr, static_t, static_r, pose,
-                              cfg) -> tuple[np.ndarray, np.ndarray]:
+                              cfg: SegmentationHhi) -> tuple[np.ndarray, np.ndarray]:
     """CT, CR masks as departures of the partners' differential wrench from the dyad's held
     state (docs/segmentation_pHHI.md): a constant or drifting squeeze is the held state."""
-    lim = (float(cfg["cr_max_excursion_rad"]), float(cfg["ct_max_excursion_m"]))
+    lim = (float(cfg.cr_max_excursion_rad), float(cfg.ct_max_excursion_m))
     f_int, tau_int = _internal_wrench(sm)
     k, t_begin = _holds(time, ~air | ht | hr, ~air, pose, *lim)
     quiet = air & static_t & static_r
-    ref_s = float(cfg["reference_s"])
+    ref_s = float(cfg.reference_s)
     ref_f = _held_state(f_int, time, k, t_begin, quiet, ref_s,
-                        float(cfg["ct_force_threshold_N"]))
+                        float(cfg.ct_force_threshold_N))
     ref_r = _held_state(tau_int, time, k, t_begin, quiet, ref_s,
-                        float(cfg["cr_torque_threshold_Nm"]))
+                        float(cfg.cr_torque_threshold_Nm))
     rise_t, rise_r = _departures(sm, f_int - ref_f, tau_int - ref_r, time, k, t_begin, quiet,
                                  ref_s, cfg)
-    frac = float(cfg["release_fraction"])
-    n_rel = _n(cfg["release_window_s"], dt)
-    sup_t = air & _released(rise_t, float(cfg["ct_onset_force_N"]), frac, n_rel)
-    sup_r = air & _released(rise_r, float(cfg["cr_onset_torque_Nm"]), frac, n_rel)
+    frac = float(cfg.release_fraction)
+    n_rel = _n(cfg.release_window_s, dt)
+    sup_t = air & _released(rise_t, float(cfg.ct_onset_force_N), frac, n_rel)
+    sup_r = air & _released(rise_r, float(cfg.cr_onset_torque_Nm), frac, n_rel)
     # Core: a departure above the threshold; the pose bound replaces a speed limit,
     # because a compliant holder lets the object deflect quickly under the push.
-    ct = sup_t & (rise_t > cfg["ct_force_threshold_N"])
-    cr = sup_r & (rise_r > cfg["cr_torque_threshold_Nm"])
+    ct = sup_t & (rise_t > cfg.ct_force_threshold_N)
+    cr = sup_r & (rise_r > cfg.cr_torque_threshold_Nm)
     return (_conflict_extent(ct, sup_t, rise_t, ht, pose, *lim),
             _conflict_extent(cr, sup_r, rise_r, hr, pose, *lim))
 
 
-def _departures(sm, d_force, d_torque, time, k, t_begin, quiet, ref_s, cfg):
+def _departures(sm, d_force, d_torque, time, k, t_begin, quiet, ref_s, cfg: SegmentationHhi):
     """(translation, rotation) departures from the held state, per ``conflict_axes``.
 
     ``grasp``: the translation departure along the grasp axis z only (opposing lateral (y)
@@ -478,38 +469,39 @@ def _departures(sm, d_force, d_torque, time, k, t_begin, quiet, ref_s, cfg):
     the wrists, and when one partner's wrist takes it all the differential torque is C/2,
     so |C|/2 of it is no evidence of opposing twists.
     """
-    if cfg["conflict_axes"] == "grasp":
+    if cfg.conflict_axes == "grasp":
         return np.abs(d_force[:, 1]), np.abs(d_torque)
     couple = sm("tau_c_E_x") + sm("tau_c_S_x")
     d_couple = couple - _held_state(couple, time, k, t_begin, quiet, ref_s,
-                                    float(cfg["cr_torque_threshold_Nm"]))
+                                    float(cfg.cr_torque_threshold_Nm))
     return (np.hypot(d_force[:, 0], d_force[:, 1]),
             np.maximum(np.abs(d_torque) - 0.5 * np.abs(d_couple), 0.0))
 
 
 def _hhi_conflicts_trailing_quantile(sm, time, dt, air, ht, hr, static_t, static_r, pose,
-                                     cfg) -> tuple[np.ndarray, np.ndarray]:
+                                     cfg: SegmentationHhi) -> tuple[np.ndarray, np.ndarray]:
     """CT, CR masks by the earlier reading: opposition above a trailing low quantile."""
-    lim = (float(cfg["cr_max_excursion_rad"]), float(cfg["ct_max_excursion_m"]))
-    n_b = _n(cfg["baseline_window_s"], dt)
-    q = float(cfg["baseline_quantile"])
+    lim = (float(cfg.cr_max_excursion_rad), float(cfg.ct_max_excursion_m))
+    n_b = _n(cfg.baseline_window_s, dt)
+    q = float(cfg.baseline_quantile)
     c_t = np.hypot(_opposition(sm("F_E_y"), sm("F_S_y")),
                    _opposition(sm("F_E_z"), sm("F_S_z")))
     c_r = _opposition(sm("tau_E_x"), sm("tau_S_x"))
     rise_t = _above_baseline(c_t, n_b, q)
     rise_r = _above_baseline(c_r, n_b, q)
-    sup_t = air & (rise_t > cfg["ct_onset_force_N"])
-    sup_r = air & (rise_r > cfg["cr_onset_torque_Nm"])
+    sup_t = air & (rise_t > cfg.ct_onset_force_N)
+    sup_r = air & (rise_r > cfg.cr_onset_torque_Nm)
     # Core of a held conflict: strong opposition while the object is (nearly) static.
-    ct = air & static_t & (rise_t > cfg["ct_force_threshold_N"]) & sup_t
-    cr = air & static_r & (rise_r > cfg["cr_torque_threshold_Nm"]) & sup_r
+    ct = air & static_t & (rise_t > cfg.ct_force_threshold_N) & sup_t
+    cr = air & static_r & (rise_r > cfg.cr_torque_threshold_Nm) & sup_r
     # Extent: from where the opposition leaves the quiet-hold fluctuation to where it
     # returns, as long as the object makes no considerable movement meanwhile.
     return (_grow_to_onset(ct, sup_t, ~static_t, pose, *lim),
             _grow_to_onset(cr, sup_r, ~static_r, pose, *lim))
 
 
-def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> dict:
+def hri_candidate_masks(table: pd.DataFrame, cfg: SegmentationHri,
+                        expected: list[str]) -> dict:
     """Per-sample candidate masks for WH, CD, CP (pHRI, Sections 3.2.1.1 and 3.2.1.3).
 
     Reference direction ``u``: the planar (x, y, robot base frame) velocity direction where the
@@ -539,11 +531,11 @@ def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
     _require_columns(table, cols, "pHRI segmentation")
     time = table["time"].to_numpy(float)
     dt = _sample_period(time)
-    n_s = _n(cfg["smoothing_s"], dt)
+    n_s = _n(cfg.smoothing_s, dt)
     v = np.stack([_rate(table["pos_x"].to_numpy(float), time, n_s),
                   _rate(table["pos_y"].to_numpy(float), time, n_s)], axis=1)
     speed = np.linalg.norm(v, axis=1)
-    moving_dir = speed > cfg["direction_min_speed_m_s"]
+    moving_dir = speed > cfg.direction_min_speed_m_s
     u = np.where(moving_dir[:, None], v / np.maximum(speed, 1e-12)[:, None], np.nan)
     u = pd.DataFrame(u).ffill().bfill().fillna(0.0).to_numpy()
     nrm = np.stack([-u[:, 1], u[:, 0]], axis=1)
@@ -558,23 +550,23 @@ def hri_candidate_masks(table: pd.DataFrame, cfg: dict, expected: list[str]) -> 
 
     both = "CD" in expected and "CP" in expected
     if both:  # the dominant opposition axis decides between the two conflicts
-        cd = (o_lat > cfg["cd_force_threshold_N"]) & (o_lat >= o_par)
-        cp = (o_par > cfg["cp_force_threshold_N"]) & (o_par > o_lat)
+        cd = (o_lat > cfg.cd_force_threshold_N) & (o_lat >= o_par)
+        cp = (o_par > cfg.cp_force_threshold_N) & (o_par > o_lat)
     else:  # a stand-off with anti-parallel forces is the one conflict the scenario can produce
-        cd = np.hypot(o_par, o_lat) > cfg["cd_force_threshold_N"]
-        cp = o_par > cfg["cp_force_threshold_N"]
-    frac = cfg["cp_after_peak_fraction"]
+        cd = np.hypot(o_par, o_lat) > cfg.cd_force_threshold_N
+        cp = o_par > cfg.cp_force_threshold_N
+    frac = cfg.cp_after_peak_fraction
     if frac is not None and speed.max() > 0:
         t_peak = time[int(np.argmax(speed >= float(frac) * speed.max()))]
         cp &= time >= t_peak
-    window = cfg["cp_window_before_stop_s"]
+    window = cfg.cp_window_before_stop_s
     if window is not None:
-        going = np.flatnonzero(speed > cfg["stop_speed_m_s"])
+        going = np.flatnonzero(speed > cfg.stop_speed_m_s)
         t_stop = time[going[-1]] if going.size else time[-1]
         cp &= time >= t_stop - float(window)
     # Only conflicts the scenario can produce interrupt harmony (the annotator knows the
     # scenario, Table 3.1): a lagging partner's opposition in TS1 is not a parking conflict.
-    wh = speed > cfg["wh_speed_threshold_m_s"]
+    wh = speed > cfg.wh_speed_threshold_m_s
     if "CD" in expected:
         wh &= ~cd
     if "CP" in expected:
@@ -708,7 +700,8 @@ def matched_sequence_name(slots: list[tuple[str, str | None]], used: list[int]) 
     return "+".join(names) if names else "table"
 
 
-def _considerable(table: pd.DataFrame, episodes: pd.DataFrame, cfg: dict) -> np.ndarray:
+def _considerable(table: pd.DataFrame, episodes: pd.DataFrame,
+                  cfg: SegmentationHhi) -> np.ndarray:
     """Per episode: does the object's pose range over it exceed the conflict excursion
     limits (``cr_max_excursion_rad`` yaw, ``ct_max_excursion_m`` horizontal)? A
     "considerable movement" (Section 2.1.5), as opposed to a conflict's deflection."""
@@ -721,41 +714,45 @@ def _considerable(table: pd.DataFrame, episodes: pd.DataFrame, cfg: dict) -> np.
     for j, (a, b) in enumerate(zip(i0, i1, strict=True)):  # episodes (tens), not samples
         a, b = min(a, time.size - 1), min(b, time.size)
         rng_t = np.hypot(np.ptp(y[a:b]), np.ptp(z[a:b]))
-        out[j] = (np.ptp(yaw[a:b]) > float(cfg["cr_max_excursion_rad"])
-                  or rng_t > float(cfg["ct_max_excursion_m"]))
+        out[j] = (np.ptp(yaw[a:b]) > float(cfg.cr_max_excursion_rad)
+                  or rng_t > float(cfg.ct_max_excursion_m))
     return out
 
 
 def detect_candidates(
-    table: pd.DataFrame, expected: list[str], cfg: dict, study: str = "hhi"
+    table: pd.DataFrame, expected: list[str],
+    cfg: Segmentation | SegmentationHhi | SegmentationHri, study: str = "hhi"
 ) -> pd.DataFrame:
-    """Candidate episodes of every behaviour of the study (columns t_start, t_end, behaviour)."""
+    """Candidate episodes of every behaviour of the study (columns t_start, t_end, behaviour);
+    ``cfg`` as for :func:`segment_trial`."""
+    if study not in ("hhi", "hri"):
+        raise ValueError(f"study={study!r}: unknown study; use 'hhi' or 'hri'")
     sub = _study_cfg(cfg, study)
     if study == "hhi":
         masks = hhi_candidate_masks(table, sub, expected)
-    elif study == "hri":
-        masks = hri_candidate_masks(table, sub, expected)
     else:
-        raise ValueError(f"study={study!r}: unknown study; use 'hhi' or 'hri'")
+        masks = hri_candidate_masks(table, sub, expected)
     time = table["time"].to_numpy(float)
     parts = []
     for b, mask in masks.items():
-        s, e = mask_to_episodes(time, mask, sub["min_duration_s"], sub["gap_close_s"])
+        s, e = mask_to_episodes(time, mask, sub.min_duration_s, sub.gap_close_s)
         parts.append(pd.DataFrame({"t_start": s, "t_end": e, "behaviour": b}))
     out = pd.concat(parts, ignore_index=True)
     return out.sort_values(["t_start", "t_end"], kind="stable").reset_index(drop=True)
 
 
 def segment_trial(
-    table: pd.DataFrame, expected: list[str], cfg: dict, study: str = "hhi"
+    table: pd.DataFrame, expected: list[str],
+    cfg: Segmentation | SegmentationHhi | SegmentationHri, study: str = "hhi"
 ) -> pd.DataFrame:
     """Automatic segmentation of one trial (Section 2.1.5 / 3.2.1.3).
 
     ``table`` is a torque table (docs/data_formats.md), ``expected`` the scenario's expected
-    behaviour sequence (``expected_sequence``), ``cfg`` the ``segmentation`` config section (or its
-    ``hhi``/``hri`` subsection). Returns columns t_start, t_end, behaviour, method (``"auto"``),
-    sorted and non-overlapping. ``result.attrs["dropped"]`` lists the dropped candidate episodes
-    (records with a ``reason``) and ``result.attrs["missing"]`` the expected behaviours (position,
+    behaviour sequence (``expected_sequence``), ``cfg`` the typed ``segmentation`` section
+    (:class:`~hapsal.config_models.Segmentation`, or its ``hhi``/``hri`` part). Returns
+    columns t_start, t_end, behaviour, method (``"auto"``), sorted and non-overlapping.
+    ``result.attrs["dropped"]`` lists the dropped candidate episodes (records with a
+    ``reason``) and ``result.attrs["missing"]`` the expected behaviours (position,
     name) for which no episode was found.
     """
     allowed = HHI_BEHAVIOURS if study == "hhi" else HRI_BEHAVIOURS
@@ -768,7 +765,7 @@ def segment_trial(
     sub = _study_cfg(cfg, study)
     cand = detect_candidates(table, expected, cfg, study)
     # strict: segmentation.hhi.sequence_alternatives is required by the schema
-    alts = list(sub["sequence_alternatives"]) if study == "hhi" else []
+    alts = list(sub.sequence_alternatives) if study == "hhi" else []
     slots = sequence_slots(list(expected), alts) if alts else [(b, None) for b in expected]
     seq = [b for b, _ in slots]
     eligible = None
@@ -777,7 +774,7 @@ def segment_trial(
         eligible = [big if alt == "gave_way" and b in ("HT", "HR") else None
                     for b, alt in slots]
     matched, dropped, missing = match_sequence(
-        cand, seq, float(sub["overlap_tolerance_s"]), float(sub["min_duration_s"]),
+        cand, seq, float(sub.overlap_tolerance_s), float(sub.min_duration_s),
         eligible, [alt is not None for _, alt in slots])
     missing_set = set(missing)
     used = [i for i in range(len(slots)) if i not in missing_set]

@@ -49,6 +49,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -57,6 +58,9 @@ from hapsal.hri.controller import Q_STARTS, ControllerParams
 from hapsal.io.schema import input_error
 from hapsal.protocol import expected_sequence
 from hapsal.segmentation.auto import SEGMENT_COLUMNS
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Io, Segmentation, SegmentationEvents, SegmentationHri
 
 __all__ = ["TABLE_3_1", "EVENT_FIELDS", "TrialEvents", "behaviour_units", "mode_switches",
            "target_reached_time", "resolve_events", "robot_intervals", "cp_role_opposition",
@@ -78,9 +82,6 @@ TABLE_3_1: dict[str, tuple[str, str, str]] = {
 EVENT_FIELDS = ("start_s", "robot_proactive_s", "robot_follower_s", "target_switch_s",
                 "target_reached_s", "parked_s")
 
-_KEYS = ("reaction_s", "smoothing_s")
-
-
 @dataclass(frozen=True)
 class TrialEvents:
     """Resolved events of one trial (s since the start message) and where each came from:
@@ -97,20 +98,21 @@ class TrialEvents:
 
 
 # --------------------------------------------------------------------------- helpers
-def _events_cfg(cfg: dict) -> dict:
-    """Accept the ``segmentation`` section, its ``hri`` part or the ``hri.events`` part."""
-    if "segmentation" in cfg:
-        cfg = cfg["segmentation"]
-    if "hri" in cfg:
-        cfg = cfg["hri"]
-    sub = cfg.get("events", cfg)
-    missing = [k for k in _KEYS if k not in sub]
-    if missing:
-        raise ValueError(
-            f"config segmentation.hri.events: missing key(s) {missing}; add them to "
-            "config/sections/segmentation.yaml (see the defaults shipped there)"
-        )
-    return sub
+def _events_cfg(cfg: Segmentation | SegmentationHri | SegmentationEvents
+                ) -> SegmentationEvents:
+    """The ``hri.events`` part of the typed ``segmentation`` section; the section, its
+    ``hri`` part or the ``events`` part itself may be given. A key the rule did not pass is
+    a :class:`hapsal.config.ConfigError` naming it when it is read."""
+    from hapsal.config_models import Segmentation, SegmentationEvents, SegmentationHri
+
+    if isinstance(cfg, Segmentation):
+        cfg = cfg.hri
+    if isinstance(cfg, SegmentationHri):
+        cfg = cfg.events
+    if not isinstance(cfg, SegmentationEvents):
+        raise TypeError(f"segmentation.hri.events config: got {type(cfg).__name__}; pass "
+                        "the typed segmentation section (hapsal.config.typed) or a part of it")
+    return cfg
 
 
 def behaviour_units(expected: list[str]) -> list[tuple[str, ...]]:
@@ -524,7 +526,8 @@ def _merge(rows: list[tuple[float, float, str]]) -> pd.DataFrame:
     return seg[SEGMENT_COLUMNS]
 
 
-def segment_trial_events(table: pd.DataFrame, meta: dict, cfg: dict,
+def segment_trial_events(table: pd.DataFrame, meta: dict,
+                         cfg: Segmentation | SegmentationHri | SegmentationEvents,
                          ctrl_mode: tuple[np.ndarray, np.ndarray] | None = None,
                          where: str | Path | None = None,
                          q_start: str = Q_START_DEFAULT) -> pd.DataFrame:
@@ -533,8 +536,8 @@ def segment_trial_events(table: pd.DataFrame, meta: dict, cfg: dict,
     ``table``: torque table (``time, pos_x, pos_y, F_H_x, F_H_y, F_R_x, F_R_y``; object frame
     = base frame for the translation-only motion). ``meta``: the raw sidecar (``scenario``,
     ``events``, and for a ``WH, CP`` unit ``robot_target``/``human_targets`` -- Table 3.1 if
-    absent -- and ``geometry.targets``). ``cfg``: the ``segmentation`` section (or
-    ``segmentation.hri[.events]``). ``ctrl_mode``: ``(time, mode)`` of the robot log, used
+    absent -- and ``geometry.targets``). ``cfg``: the typed ``segmentation`` section (or
+    its ``hri`` or ``hri.events`` part). ``ctrl_mode``: ``(time, mode)`` of the robot log, used
     only when the sidecar lacks the mode events. ``where``: the sidecar path for errors.
     ``q_start``: the recording controller's ``Q_START`` reading (``apf_q_start``), the
     reference of the target line of a ``WH, CP`` unit.
@@ -562,12 +565,12 @@ def segment_trial_events(table: pd.DataFrame, meta: dict, cfg: dict,
                           "into one behaviour unit per target phase",
                           "use a Table 3.1 scenario whose target changes match the events")
     if ev.switch_s is not None:  # the human pursues the new target after its reaction time
-        t_react = min(ev.switch_s + float(sub["reaction_s"]), ev.parked_s)
+        t_react = min(ev.switch_s + float(sub.reaction_s), ev.parked_s)
         phases = [(ev.start_s, t_react), (t_react, ev.parked_s)]
     else:
         phases = [(ev.start_s, ev.parked_s)]
 
-    n_s = max(1, int(round(float(sub["smoothing_s"]) / float(np.median(np.diff(time))))))
+    n_s = max(1, int(round(float(sub.smoothing_s) / float(np.median(np.diff(time))))))
     rows: list[tuple[float, float, str]] = []
     placed, lost_cp = set(), set()
     sig = None
@@ -612,15 +615,15 @@ def segment_trial_events(table: pd.DataFrame, meta: dict, cfg: dict,
 
 
 # --------------------------------------------------------------------------- files
-def hri_method(cfg: dict) -> str:
-    """The configured pHRI segmentation method (``segmentation.hri.method``; ``events``)."""
-    if "segmentation" in cfg:
-        cfg = cfg["segmentation"]
-    # the .get picks the subsection (section or its hri part); method itself is required
-    return str(cfg.get("hri", cfg)["method"])
+def hri_method(cfg: Segmentation | SegmentationHri) -> str:
+    """The configured pHRI segmentation method (``segmentation.hri.method``; ``events``) of
+    the typed ``segmentation`` section or its ``hri`` part."""
+    from hapsal.config_models import Segmentation
+
+    return str((cfg.hri if isinstance(cfg, Segmentation) else cfg).method)
 
 
-def load_event_inputs(raw_path: str | Path, io_cfg: dict | None = None,
+def load_event_inputs(raw_path: str | Path, io_cfg: Io | None = None,
                       subject: str | None = None
                       ) -> tuple[dict, Path, tuple | None, list[Path]]:
     """Read what the event-based segmenter needs from a raw pHRI trial.
@@ -628,7 +631,7 @@ def load_event_inputs(raw_path: str | Path, io_cfg: dict | None = None,
     Returns (sidecar dict, sidecar path, ``(time, ctrl_mode)`` of the robot log or ``None``,
     files read). The raw table is read only when the sidecar's ``events`` lack
     ``robot_proactive_s`` or ``robot_follower_s`` (the ``ctrl_mode`` fallback). With
-    ``io_cfg`` (the subject's io, merged with its import.yaml) the trial is read as the
+    ``io_cfg`` (the subject's typed io, merged with its import.yaml) the trial is read as the
     torque stage reads it: the sidecar's missing keys from the import spec
     (:func:`hapsal.io.readers.read_sidecar`), the table through its column map, units and
     time source (:func:`hapsal.io.readers.load_trial`).
@@ -640,7 +643,8 @@ def load_event_inputs(raw_path: str | Path, io_cfg: dict | None = None,
     spath = sidecar_path(raw_path)
     defaults = None if io_cfg is None else sidecar_defaults(io_cfg, "hri", raw_path, subject)
     meta = read_sidecar(spath, defaults)
-    spec = ((io_cfg or {}).get("subject") or {}).get("import_spec")
+    # a recorded subject's io carries its import.yaml block (a plain dict) as `subject`
+    spec = (getattr(io_cfg, "subject", None) or {}).get("import_spec")
     # without a spec the sidecar must exist (read_sidecar says so); with one it may not
     used = ([spath] if io_cfg is None or spath.is_file() else []) + (
         [Path(spec)] if spec else [])

@@ -13,11 +13,15 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
 from hapsal.segmentation.agreement import agreement, agreement_table
 from hapsal.segmentation.auto import expected_sequence, segment_trial
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Segmentation
 
 __all__ = ["READINGS", "readings_agreement"]
 
@@ -33,21 +37,23 @@ READINGS: dict[str, dict[str, str]] = {
 
 
 def readings_agreement(trials: Iterable[tuple[pd.DataFrame, str, pd.DataFrame, str]],
-                       cfg: Mapping, classes: list[str],
+                       cfg: Segmentation, classes: list[str],
                        readings: Mapping[str, Mapping[str, str]] = READINGS) -> pd.DataFrame:
     """Pooled agreement (:func:`hapsal.segmentation.agreement.agreement_table`) per reading.
 
     ``trials``: (torque table, scenario, truth segments, name) of pHHI trials, read one at a
     time (each is segmented under every reading before the next is read); ``cfg``: the
-    ``segmentation`` section. Returns the agreement rows of every reading with the columns
-    ``reading`` (first) and ``configured`` (the reading equals the config's own choice).
+    typed ``segmentation`` section (its ``hhi`` part is read). Returns the agreement rows
+    of every reading with the columns ``reading`` (first) and ``configured`` (the reading
+    equals the config's own choice).
     """
     per: dict[str, list[dict]] = {name: [] for name in readings}
     for table, scenario, truth, name in trials:
         try:  # a bad trial: one error naming its file (nothing is written before the end)
             expected = expected_sequence("hhi", scenario)
-            segs = {reading: segment_trial(table, expected, {**cfg, "hhi": {**cfg["hhi"],
-                                                                           **keys}}, "hhi")
+            # each reading: the configured hhi part with the reading's keys set
+            segs = {reading: segment_trial(table, expected,
+                                           cfg.hhi.model_copy(update=dict(keys)), "hhi")
                     for reading, keys in readings.items()}
         except (KeyError, ValueError) as exc:
             raise ValueError(f"{name}: {exc}") from None
@@ -60,7 +66,8 @@ def readings_agreement(trials: Iterable[tuple[pd.DataFrame, str, pd.DataFrame, s
     for reading, keys in readings.items():
         t = agreement_table(per[reading])
         t.insert(0, "reading", reading)
-        t.insert(1, "configured", all(cfg["hhi"].get(k) == v for k, v in keys.items()))
+        t.insert(1, "configured", all(getattr(cfg.hhi, k) == v
+                                            for k, v in keys.items()))
         out.append(t)
         log.info("segmentation-readings: %s: %d trial(s), kappa %.4f", reading,
                  len(per[reading]), t["kappa"].iloc[0])

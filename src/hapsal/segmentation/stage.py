@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import pandas as pd
 
@@ -28,29 +29,34 @@ from hapsal.segmentation.hri_events import (
     segment_trial_events,
 )
 
+if TYPE_CHECKING:
+    from hapsal.config_models import Io, Segmentation
+
 __all__ = ["segment_trial_files", "segment_diagnostics", "uses_events"]
 
 log = logging.getLogger(__name__)
 
 
-def uses_events(study: str, cfg: dict) -> bool:
-    """True if ``study``'s trials are segmented from their logged events (pHRI default)."""
+def uses_events(study: str, cfg: Segmentation) -> bool:
+    """True if ``study``'s trials are segmented from their logged events (pHRI default);
+    ``cfg``: the typed ``segmentation`` section (only pHRI reads ``hri.method``)."""
     return study == "hri" and hri_method(cfg) == "events"
 
 
-def segment_trial_files(study: str, cfg: dict, torque_path: str | Path, meta: dict,
+def segment_trial_files(study: str, cfg: Segmentation, torque_path: str | Path, meta: dict,
                         annotation: str | Path | None = None,
                         raw_path: str | Path | None = None,
-                        q_start: str = Q_START_DEFAULT, io_cfg: dict | None = None,
+                        q_start: str = Q_START_DEFAULT, io_cfg: Io | None = None,
                         subject: str | None = None) -> tuple[pd.DataFrame, list]:
     """Segments of one trial and the files they were made from.
 
     ``torque_path``: the trial's torque table; ``meta``: its sidecar; ``annotation``: an
     annotation CSV (wins if given); ``raw_path``: the raw trial whose sidecar holds the
-    events (event-based pHRI segmentation only). ``cfg``: the ``segmentation`` section.
+    events (event-based pHRI segmentation only). ``cfg``: the typed ``segmentation``
+    section (the keys its rule passes).
     ``q_start``: the recording controller's ``Q_START`` reading (event-based pHRI only;
     :func:`hapsal.segmentation.hri_events.apf_q_start`). ``io_cfg``/``subject``: the
-    subject's io (with its import spec) through which the raw trial is read (event-based
+    subject's typed io (with its import spec) through which the raw trial is read (event-based
     pHRI only; :func:`hapsal.segmentation.hri_events.load_event_inputs`).
     Returns ``(segments, inputs)``; ``segments.attrs`` holds ``missing`` (and, for the
     force-pattern method, ``dropped``) as :func:`segment_diagnostics` reads them.
@@ -83,8 +89,9 @@ def segment_trial_files(study: str, cfg: dict, torque_path: str | Path, meta: di
     return seg, inputs
 
 
-def _segment_hri_events(torque_path, raw_path, cfg: dict, q_start: str = Q_START_DEFAULT,
-                        io_cfg: dict | None = None, subject: str | None = None
+def _segment_hri_events(torque_path, raw_path, cfg: Segmentation,
+                        q_start: str = Q_START_DEFAULT, io_cfg: Io | None = None,
+                        subject: str | None = None
                         ) -> tuple[pd.DataFrame, list]:
     """Event-based pHRI segmentation of one trial (hapsal.segmentation.hri_events)."""
     meta, spath, ctrl, used = load_event_inputs(raw_path, io_cfg, subject)
