@@ -167,7 +167,7 @@ def test_a_stage_outside_a_workflow_directory_needs_its_config_given(tmp_path, m
     with pytest.raises(ConfigError, match=r"^--params-json: statistics.effect_size: not passed "
                                           r"by the rule. Fix: add 'effect_size' to the rule's "
                                           r"stage_params\('statistics', ...\)"):
-        part.effect_size
+        _ = part.effect_size
     # the values given are still checked
     with pytest.raises(ConfigError, match="statistics.alpha: 1.5 is greater than"):
         params_section("statistics", {"alpha": 1.5})

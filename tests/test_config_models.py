@@ -133,11 +133,11 @@ def test_reading_a_key_the_rule_did_not_pass_names_it_and_the_fix():
     with pytest.raises(ConfigError, match=r"^--params-json: segmentation\.hhi\.lift_height_m: "
                                           r"not passed by the rule\. Fix: add "
                                           r"'hhi\.lift_height_m' to the rule's stage_params"):
-        seg.hhi.lift_height_m
+        _ = seg.hhi.lift_height_m
     with pytest.raises(ConfigError, match=r"segmentation\.hri: not passed"):
-        seg.hri
+        _ = seg.hri
     with pytest.raises(AttributeError):  # a name no model declares is a plain typo
-        seg.hhi.smothing_s
+        _ = seg.hhi.smothing_s
 
 
 def test_an_optional_key_left_out_reads_as_missing_and_extras_stay_readable():
@@ -166,4 +166,4 @@ def test_a_typed_section_survives_copy_and_pickle():
     for other in (copy.deepcopy(seg), pickle.loads(pickle.dumps(seg))):
         assert other.hhi.smoothing_s == 0.05 and other.as_dict() == seg.as_dict()
         with pytest.raises(ConfigError, match="not passed by the rule"):
-            other.hhi.lift_height_m
+            _ = other.hhi.lift_height_m
