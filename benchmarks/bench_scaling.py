@@ -49,7 +49,7 @@ def run_subject_stages(
     out = Path(workdir) / subject
     t: dict[str, float] = {}
     t0 = time.perf_counter()
-    sims = simulate_subject(cfg["twin_hhi"], subject, seed, trials)
+    sims = simulate_subject(typed("twin_hhi", cfg["twin_hhi"]), subject, seed, trials)
     for sim in sims:
         write_parquet(sim.data, out / f"{sim.meta['trial']}.parquet")
         write_json(sim.meta, out / f"{sim.meta['trial']}.json")

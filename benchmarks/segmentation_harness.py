@@ -41,8 +41,8 @@ def simulate(which: str, subjects: list[str], scratch: Path) -> None:
         ts = yaml.safe_load((ROOT / "config/sections/twin_sensitivity.yaml").read_text())[
             "twin_sensitivity"]
         design = sens.draw_variants(ts["parameters"], ts["m"], ts["seed"], ts["method"])
-        cfg = sens.variant_config(cfg, sens.variant_values(design, which,
-                                                           list(ts["parameters"])))
+        cfg = typed("twin_hhi", sens.variant_config(
+            cfg.as_dict(), sens.variant_values(design, which, list(ts["parameters"]))))
     out = scratch / which
     out.mkdir(parents=True, exist_ok=True)
     for s in subjects:

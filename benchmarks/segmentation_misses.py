@@ -87,18 +87,19 @@ def simulate(subjects: list[str], scratch: Path) -> None:
 READINGS = ((False, "pause"), (True, "pause"), (True, "conflict"))
 
 
-def _truth(twin: dict, r: dict, reading: tuple[bool, str]) -> pd.DataFrame:
-    cfg = copy.deepcopy(twin)
+def _truth(twin, r: dict, reading: tuple[bool, str]) -> pd.DataFrame:
+    data = copy.deepcopy(twin.as_dict())  # the reading set on the mapping, then typed again
     static = reading[0]
-    cfg["truth"]["conflict_requires_static"], cfg["truth"]["after_movement"] = reading
-    dec = int(round(r["fs"] * float(cfg["truth"]["decimation_s"])))
+    data["truth"]["conflict_requires_static"], data["truth"]["after_movement"] = reading
+    cfg = typed("twin_hhi", data)
+    dec = int(round(r["fs"] * float(cfg.truth.decimation_s)))
     if not static:
         return truth_segments(cfg, r["intents"], r["n"] / r["fs"])
     return truth_segments(cfg, r["intents"], r["n"] / r["fs"],
                           r["log_pose"][::dec][: len(r["intents"])])
 
 
-def _frames(twin: dict, recs: list[dict], subject: str,
+def _frames(twin, recs: list[dict], subject: str,
             reading: tuple[bool, str] = READINGS[0]) -> pd.DataFrame:
     """One row per truth CT / CR sample (1 kHz): segmented label and the truth's state."""
     rows = [pd.DataFrame()]
