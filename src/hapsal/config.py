@@ -323,6 +323,15 @@ def _core_key(name: str, what: str) -> str:
     return name
 
 
+def or_default(value: Any, default: Any = None) -> Any:
+    """An optional field of a typed section (annotated ``X | MISSING`` in
+    :mod:`hapsal.config_models`: no schema default): ``default`` when the config leaves it
+    out. The caller says in a comment what absence means."""
+    from pydantic import MISSING  # called with typed config only, so pydantic is loaded
+
+    return default if value is MISSING else value
+
+
 def typed(name: str, data: Any, what: str = "config", extra: tuple[str, ...] = ()) -> Any:
     """Section ``name`` of a validated config as the typed model a stage takes
     (:func:`hapsal.config_models.typed_section`: attribute access, values as given, a key

@@ -64,6 +64,11 @@ class _Section(BaseModel):
                 "config).")
         return super().__getattr__(item)
 
+    def origin(self) -> str:
+        """Where the values came from (``--params-json``, a config file ...), as errors name
+        it; a section derived from this one (a variant) keeps it."""
+        return self._what
+
     def as_dict(self) -> Any:
         """The mapping this part was built from, in the config's own key order (for
         provenance records and JSON params; do not modify it)."""
@@ -71,7 +76,10 @@ class _Section(BaseModel):
 
 
 class Closed(_Section):
-    """An object whose unknown keys are errors (``additionalProperties: false``)."""
+    """An object whose unknown keys are errors (``additionalProperties: false``).
+
+    ``defer_build``: a stage types its section without validating it (:func:`build`), so
+    pydantic's validators are built only by the schema generator (less start-up per job)."""
 
     model_config = ConfigDict(extra="forbid", strict=True, defer_build=True)
 

@@ -142,8 +142,7 @@ def deviation_variants(cfg: TwinHri) -> dict[str, TwinHri]:
         variant = copy.deepcopy(base)
         _set(variant, key, value)
         out[name] = variant
-    what = cfg.__pydantic_private__.get("_what", "config")
-    return {name: typed("twin_hri", variant, what) for name, variant in out.items()}
+    return {name: typed("twin_hri", variant, cfg.origin()) for name, variant in out.items()}
 
 
 def deviation_trials(cfg: TwinHri, subjects: Sequence[tuple[str, int]], repetitions: int,

@@ -19,13 +19,12 @@ from typing import TYPE_CHECKING, Any
 
 import yaml
 
-from hapsal.config import safe_load_yaml, schema_dir
+from hapsal.config import or_default, safe_load_yaml, schema_dir
 from hapsal.io.schema import (
     CTRL_PREFIX,
     KNOWN_SCENARIOS,
     PARTNERS,
     input_error,
-    present,
     required_columns,
 )
 
@@ -195,10 +194,10 @@ def sidecar_defaults(io_cfg: Io, study: str, trial_path: str | Path,
         out["sample_rate_hz"] = subj.get("sample_rate_hz")
         out["scenario"] = (subj.get("scenarios") or {}).get(stem)
     # a typed part iterates as (name, value) in the config's key order, absent ones MISSING
-    sensors = present(getattr(io_cfg.sensors, study))
+    sensors = or_default(getattr(io_cfg.sensors, study))
     out["sensors"] = {} if sensors is None else {
-        partner: {k: v for k, v in entry if present(v) is not None}
-        for partner, entry in sensors if present(entry) is not None}
+        partner: {k: v for k, v in entry if or_default(v) is not None}
+        for partner, entry in sensors if or_default(entry) is not None}
     return out
 
 

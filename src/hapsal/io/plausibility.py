@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from hapsal.config import or_default
 from hapsal.io.schema import (
     DEFAULT_CALIBRATION,
     FT_AXES,
@@ -35,7 +36,6 @@ from hapsal.io.schema import (
     RATE_RANGE_HZ,
     SENSOR_CALIBRATIONS,
     input_error,
-    present,
 )
 
 if TYPE_CHECKING:
@@ -76,10 +76,10 @@ def _merged_checks(checks: Checks | None) -> dict[str, dict]:
     out = {k: dict(v) for k, v in DEFAULT_CHECKS.items()}
     if checks is not None:
         for name in out:
-            value = present(getattr(checks, name))
+            value = or_default(getattr(checks, name))
             if value is None:
                 continue
-            out[name].update((k, v) for k, v in value if present(v) is not None)
+            out[name].update((k, v) for k, v in value if or_default(v) is not None)
     for name, value in out.items():
         if value["policy"] not in CHECK_POLICIES:
             raise input_error(None, f"io.checks.{name}.policy", f"{value['policy']!r} is "
@@ -137,7 +137,7 @@ def sensor_limits(
 def _given_fields(model: IoSensor | None) -> dict[str, Any]:
     """The fields a typed config part gives (absent optional ones left out), by name: the
     same reading as a sidecar's entry."""
-    return {} if model is None else {k: v for k, v in model if present(v) is not None}
+    return {} if model is None else {k: v for k, v in model if or_default(v) is not None}
 
 
 # ----------------------------------------------------------------------------- checks
@@ -309,7 +309,7 @@ def run_checks(
         sat = merged["saturation"]
         for partner in PARTNERS[study]:
             default = (None if sensor_defaults is None
-                       else present(getattr(sensor_defaults, partner)))
+                       else or_default(getattr(sensor_defaults, partner)))
             force, torque, source = sensor_limits(
                 sensors.get(partner), default, study, partner, path)
             for axis in FT_AXES:

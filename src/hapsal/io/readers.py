@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from hapsal.config import or_default
 from hapsal.io import validate as _validate
 from hapsal.io.schema import (
     CANONICAL_UNITS,
@@ -37,7 +38,6 @@ from hapsal.io.schema import (
     PARTNERS,
     UNIT_TABLE,
     input_error,
-    present,
     required_columns,
 )
 
@@ -631,7 +631,7 @@ def _resolve_units(sidecar_units, config_units, column_map, study: str, path: Pa
 def _per_study(part: Any, study: str) -> Any:
     """``io.<part>.<study>`` of the typed io (column_map, units, orientation, sensors); None
     when the config leaves the study out."""
-    return present(getattr(part, study))
+    return or_default(getattr(part, study))
 
 
 def _orientation_spec(meta: Mapping[str, Any], io_cfg: Io, study: str,
@@ -641,7 +641,7 @@ def _orientation_spec(meta: Mapping[str, Any], io_cfg: Io, study: str,
     where = spath
     if spec is None:
         orient = _per_study(io_cfg.orientation, study)
-        spec = {} if orient is None else {k: v for k, v in orient if present(v) is not None}
+        spec = {} if orient is None else {k: v for k, v in orient if or_default(v) is not None}
         where = None
     if not isinstance(spec, Mapping):
         raise input_error(where, "orientation", f"must be a mapping, got {spec!r}",

@@ -12,7 +12,6 @@ pattern ``"<file>: <field/column/row>: <problem>. Fix: <fix>"`` (see :func:`inpu
 from __future__ import annotations
 
 from os import PathLike
-from typing import Any
 
 from hapsal import protocol as _protocol
 
@@ -31,7 +30,6 @@ __all__ = [
     "UNIT_TABLE",
     "ft_columns",
     "input_error",
-    "present",
     "required_columns",
     "unit_dimension",
 ]
@@ -39,14 +37,6 @@ __all__ = [
 
 class HapsalInputError(ValueError):
     """Bad raw input (file, sidecar or configuration). Message names file, field and fix."""
-
-
-def present(value: Any, default: Any = None) -> Any:
-    """An optional field of a typed io config part (annotated ``X | MISSING``,
-    :mod:`hapsal.config_models`): ``default`` when the config leaves it out."""
-    from pydantic import MISSING  # only called with typed config, so pydantic is loaded
-
-    return default if value is MISSING else value
 
 
 def input_error(

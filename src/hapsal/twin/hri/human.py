@@ -57,7 +57,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hapsal.twin.hri.plans import or_default
+from hapsal.config import or_default
 from hapsal.twin.minjerk import mj_scalar, mj_shape
 
 if TYPE_CHECKING:

@@ -40,10 +40,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pandas as pd
 
+from hapsal.config import or_default
 from hapsal.hri.controller import ControllerParams, RobotController
 from hapsal.io.schema import CANONICAL_UNITS, required_columns
 from hapsal.twin.hri.human import SimulatedHuman
-from hapsal.twin.hri.plans import or_default, target_xy
+from hapsal.twin.hri.plans import target_xy
 from hapsal.twin.hri.plant import Plant
 
 if TYPE_CHECKING:

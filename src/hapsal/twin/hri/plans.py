@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hapsal.config import section_from_file, typed
+from hapsal.config import or_default, section_from_file, typed
 from hapsal.protocol import PAPER_CONDITIONS
 
 if TYPE_CHECKING:
@@ -27,13 +27,6 @@ def load_config(path: str | Path) -> TwinHri:
     A boundary, as the CLI's ``--params-json`` / ``--config`` is: the twin's functions take
     the model it returns and do not check it again."""
     return typed("twin_hri", section_from_file(path, "twin_hri"), str(path))
-
-
-def or_default(value: Any, default: Any = None) -> Any:
-    """An optional config field without a schema default: ``default`` when absent."""
-    from pydantic import MISSING
-
-    return default if value is MISSING else value
 
 
 def target_xy(cfg: TwinHri, name: str) -> np.ndarray:

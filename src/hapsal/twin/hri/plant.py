@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hapsal.config import or_default
 from hapsal.hri.admittance import FirstOrderLag
-from hapsal.twin.hri.plans import or_default
 
 if TYPE_CHECKING:
     from hapsal.config_models import TwinHri
