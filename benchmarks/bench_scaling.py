@@ -38,7 +38,7 @@ def run_subject_stages(
     Returns ``({stage: seconds}, features)`` with the labelled feature rows (``subject,
     trial, scenario, time, label`` + 40 metrics) at the recording rate.
     """
-    from hapsal.config import typed
+    from hapsal.config_models import typed
     from hapsal.features.table import build_labelled_table
     from hapsal.io.atomic import write_json, write_parquet
     from hapsal.io.readers import load_trial

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import yaml
 
-from hapsal.config import typed
+from hapsal.config_models import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_table
 from hapsal.segmentation.auto import expected_sequence, segment_trial

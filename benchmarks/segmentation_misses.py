@@ -30,7 +30,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from hapsal.config import typed
+from hapsal.config_models import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_table
 from hapsal.segmentation.auto import expected_sequence, label_samples, segment_trial

@@ -107,7 +107,7 @@ def typed_io(io: dict):
     """``io`` (an io section mapping, e.g. :func:`io_section` or ``subject_io(...)``) as the
     typed :class:`~hapsal.config_models.Io` the stages take (a recorded subject's
     ``subject`` block kept), as the CLI types it (``hapsal.cli._typed_io``)."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     return typed("io", io, "test", extra=("subject",))
 

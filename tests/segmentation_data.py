@@ -51,7 +51,7 @@ SEGMENTATION_CFG = yaml.safe_load(
 def seg_cfg(data: dict | None = None):
     """``data`` (default: the shipped section) as the typed ``segmentation`` section; a
     partial mapping gives a section of which only the keys given are readable."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     return typed("segmentation", SEGMENTATION_CFG if data is None else data, "test")
 

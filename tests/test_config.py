@@ -151,7 +151,8 @@ def test_libyaml_loader_reads_every_shipped_yaml_as_the_python_loader_does():
 
 
 def test_a_stage_outside_a_workflow_directory_needs_its_config_given(tmp_path, monkeypatch):
-    from hapsal.config import ConfigError, params_section
+    from hapsal.config import ConfigError
+    from hapsal.config_models import params_section
 
     monkeypatch.chdir(tmp_path)  # no config/config.yaml here, and no checkout to fall back on
     with pytest.raises(ConfigError, match=r"^config/config.yaml: not found in the current "

@@ -111,7 +111,7 @@ def _default(name):
 def test_a_typed_section_keeps_every_value_exactly_as_given():
     """No coercion: an int stays an int, a list stays the same list object, the key order
     of the mapping it was built from is kept (the same config gives the same bytes)."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     data = {"hhi": {"smoothing_s": 1, "sequence_alternatives": ["displaced"]}}
     seg = typed("segmentation", data, what="--params-json")
@@ -127,7 +127,8 @@ def test_a_typed_section_keeps_every_value_exactly_as_given():
 
 
 def test_reading_a_key_the_rule_did_not_pass_names_it_and_the_fix():
-    from hapsal.config import ConfigError, typed
+    from hapsal.config import ConfigError
+    from hapsal.config_models import typed
 
     seg = typed("segmentation", {"hhi": {"smoothing_s": 0.05}}, what="--params-json")
     with pytest.raises(ConfigError, match=r"^--params-json: segmentation\.hhi\.lift_height_m: "
@@ -145,7 +146,7 @@ def test_an_optional_key_left_out_reads_as_missing_and_extras_stay_readable():
     keys an Open model lets through, and io's ``subject`` block, are attributes."""
     from pydantic import MISSING
 
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     io = typed("io", {**_default("io"), "subject": {"import_spec": "raw/S1/import.yaml"}},
                extra=("subject",))
@@ -160,7 +161,8 @@ def test_a_typed_section_survives_copy_and_pickle():
     import copy
     import pickle
 
-    from hapsal.config import ConfigError, typed
+    from hapsal.config import ConfigError
+    from hapsal.config_models import typed
 
     seg = typed("segmentation", {"hhi": {"smoothing_s": 0.05}}, what="--params-json")
     for other in (copy.deepcopy(seg), pickle.loads(pickle.dumps(seg))):

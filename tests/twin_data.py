@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 from recorded_data import ROOT
 
-from hapsal.config import typed
+from hapsal.config_models import typed
 from hapsal.twin import hhi
 
 if TYPE_CHECKING:
@@ -69,8 +69,8 @@ def twin_hri_dict() -> dict:
 
 def hri_config(data: dict | None = None, what: str = "config"):
     """``data`` (default: :func:`twin_hri_dict`) as the typed ``twin_hri`` model the pHRI
-    twin and controller take (:func:`hapsal.config.typed`: values as given; a partial
+    twin and controller take (:func:`hapsal.config_models.typed`: values as given; a partial
     mapping gives a model whose absent keys raise ConfigError on access)."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     return typed("twin_hri", twin_hri_dict() if data is None else data, what)

@@ -20,8 +20,9 @@ does not reach the section files); a violation is one :class:`ConfigError` line 
 key, the problem and the fix. :func:`load_config` = load + merge + validate.
 
 A rule's ``--params-json`` holds only the keys its stage reads (``stage_params``,
-:mod:`hapsal.plan.params`): :func:`params_section` checks the values given and returns them
-as its typed model (:func:`typed`, :mod:`hapsal.config_models`), with nothing merged in from a
+:mod:`hapsal.plan.params`): :func:`hapsal.config_models.params_section` checks the values given
+and returns them
+as its typed model (:func:`hapsal.config_models.typed`), with nothing merged in from a
 default config, so reading a key the rule did not pass is an error naming it
 (docs/stage_params.md). Stage functions take these models (attribute access), never dicts.
 """
@@ -265,7 +266,7 @@ def validate_section(name: str, data: Any, what: str = "config") -> Any:
     """Validate one section (``name`` in :data:`SECTIONS` or a core key such as
     ``features``) on its own, e.g. the JSON a rule passes to ``--params-json``; fills schema
     defaults in place and returns ``data`` (a mapping: the boundary for a dict built by
-    hand; :func:`typed` then gives the model a stage takes)."""
+    hand; :func:`hapsal.config_models.typed` then gives the model a stage takes)."""
     if name in (*SECTIONS, *OPTIONAL_SECTIONS):
         _check({name: data}, schema_file(name), what)
         return data
@@ -290,12 +291,6 @@ def load_config(files: tuple[str | Path, ...] | list[str | Path] = ()) -> dict:
     """The validated config a stage sees: :func:`cli_config` (defaults + ``files`` merged
     in order) checked by :func:`validate_config`."""
     return validate_config(cli_config(files))
-
-
-def params_section(name: str, data: Any, what: str = "--params-json",
-                   extra: tuple[str, ...] = ()) -> Any:
-    """:func:`params_dict` as the stage's typed model (:func:`typed`)."""
-    return typed(name, params_dict(name, data, what, extra), what, extra)
 
 
 def params_dict(name: str, data: Any, what: str = "--params-json",
@@ -332,15 +327,6 @@ def or_default(value: Any, default: Any = None) -> Any:
     return default if value is MISSING else value
 
 
-def typed(name: str, data: Any, what: str = "config", extra: tuple[str, ...] = ()) -> Any:
-    """Section ``name`` of a validated config as the typed model a stage takes
-    (:func:`hapsal.config_models.typed_section`: attribute access, values as given, a key
-    not passed is an error naming it)."""
-    from hapsal.config_models import typed_section
-
-    return typed_section(name, data, what, extra)
-
-
 def section_dict(files: tuple[str | Path, ...] | list[str | Path], name: str) -> Any:
     """One validated section of :func:`load_config`, as a mapping (to merge over)."""
     cfg = load_config(files)
@@ -348,8 +334,3 @@ def section_dict(files: tuple[str | Path, ...] | list[str | Path], name: str) ->
         raise ConfigError(f"{files[-1] if files else 'config'}: no section '{name}'. "
                           f"Fix: add it to config/sections/{name}.yaml or config/config.yaml.")
     return copy.deepcopy(cfg[name])
-
-
-def section_config(files: tuple[str | Path, ...] | list[str | Path], name: str) -> Any:
-    """One validated section of :func:`load_config`, typed (:func:`typed`)."""
-    return typed(name, section_dict(files, name), str(files[-1]) if files else "config")

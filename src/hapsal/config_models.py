@@ -37,13 +37,14 @@ from pydantic import (
 )
 
 from hapsal import protocol
+from hapsal.config import ConfigError, params_dict, section_dict
 from hapsal.io import schema as io_schema
 
 # ----------------------------------------------------------------------------- base models
 
 
 class _Section(BaseModel):
-    """A part of the config as a stage receives it (:func:`typed_section`): attribute access
+    """A part of the config as a stage receives it (:func:`typed`): attribute access
     to the values passed, in their types; a field the rule did not pass raises
     :class:`hapsal.config.ConfigError` naming it instead of falling back to a default."""
 
@@ -53,8 +54,6 @@ class _Section(BaseModel):
 
     def __getattr__(self, item: str) -> Any:
         if item in type(self).__pydantic_fields__:
-            from hapsal.config import ConfigError
-
             where = object.__getattribute__(self, "__pydantic_private__") or {}
             section, _, rest = f"{where.get('_where', '')}.{item}".lstrip(".").partition(".")
             raise ConfigError(
@@ -980,7 +979,7 @@ def _extra_item(model: type[_Section]) -> Any:
 
 def build(model: type[_Section], data: dict, where: str, what: str = "config",
           extra: tuple[str, ...] = ()) -> _Section:
-    """``data`` (already validated: the Snakefile's or :func:`hapsal.config.params_section`'s
+    """``data`` (already validated: the Snakefile's or :func:`hapsal.config_models.params_section`'s
     schema check) as an instance of ``model``, values kept exactly as given (no coercion, so
     the same config gives the same bytes). A field absent from ``data`` raises on access,
     unless it is optional without a default (``X | MISSING``), which reads as ``MISSING``.
@@ -1007,8 +1006,7 @@ def build(model: type[_Section], data: dict, where: str, what: str = "config",
     return obj
 
 
-def typed_section(name: str, data: Any, what: str = "config",
-                  extra: tuple[str, ...] = ()) -> Any:
+def typed(name: str, data: Any, what: str = "config", extra: tuple[str, ...] = ()) -> Any:
     """Section ``name`` (a key of :data:`SECTION_MODELS` or a core key: ``features``,
     ``figures``, ``hhi`` ...) of a validated config as its typed model (:func:`build`);
     anything not a mapping (a scalar core key) is returned as it is."""
@@ -1021,3 +1019,16 @@ def typed_section(name: str, data: Any, what: str = "config",
         if kind != "model":
             return data
     return build(model, data, name, what, extra)
+
+
+def params_section(name: str, data: Any, what: str = "--params-json",
+                   extra: tuple[str, ...] = ()) -> Any:
+    """A rule's part of a section (its ``--params-json``), checked for what it holds
+    (:func:`hapsal.config.params_dict`) and typed (:func:`typed`)."""
+    return typed(name, params_dict(name, data, what, extra), what, extra)
+
+
+def section_config(files: tuple[str, ...] | list[str], name: str) -> Any:
+    """Section ``name`` of the whole config (the default of the current directory with
+    ``files`` merged over it, validated: :func:`hapsal.config.section_dict`), typed."""
+    return typed(name, section_dict(files, name), str(files[-1]) if files else "config")

@@ -37,7 +37,7 @@ from hapsal.classification.models import (
     split_trials,
 )
 from hapsal.classification.stage import build_dataset
-from hapsal.config import typed
+from hapsal.config_models import typed
 
 
 def _pool(lengths: dict[tuple[str, str], int], rate: float) -> pd.DataFrame:

@@ -551,7 +551,8 @@ def test_controller_params_without_a_key_the_rule_passes_stop_naming_it(key):
     """The twin's controller keys are read strictly (issue 24): a twin_hri section as a rule
     passes it, one controller key left out, is one ConfigError line naming that key; the
     schema-defaulted four no longer fall back to the dataclass's defaults."""
-    from hapsal.config import ConfigError, load_config, params_section
+    from hapsal.config import ConfigError, load_config
+    from hapsal.config_models import params_section
 
     sec = load_config()["twin_hri"]
     sec["controller"] = {k: v for k, v in sec["controller"].items() if k != key}

@@ -170,7 +170,8 @@ def test_the_simulated_pHRI_plans_are_the_plans_the_snakefile_lists():
     with keys sorted as strings the 16 training scenarios (TS1..TS16) were permuted in
     another order than the Snakefile's plan (a stage simulated TS9 where the plan said
     TS16)."""
-    from hapsal.config import load_workflow_config, params_section, typed
+    from hapsal.config import load_workflow_config
+    from hapsal.config_models import params_section, typed
     from hapsal.twin.hri import training_plan, validation_plan
     from hapsal.twin.hri.plans import training_order
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from hapsal.config import typed
+from hapsal.config_models import typed
 from hapsal.report.provenance import provenance_record, write_provenance
 
 

@@ -16,7 +16,7 @@ import pytest
 import yaml
 from sklearn.exceptions import UndefinedMetricWarning
 
-from hapsal.config import typed
+from hapsal.config_models import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_of_trials, agreement_table
 from hapsal.segmentation.auto import expected_sequence, segment_trial

@@ -271,7 +271,7 @@ def _robot_nearer(t_park):
 
 # --------------------------------------------------------------------------- twin trials
 def _twin_trial(scenario, seed):
-    from hapsal.config import typed
+    from hapsal.config_models import typed
     from hapsal.torque.summation import torque_table
     from hapsal.twin import hri as twin
 

@@ -88,7 +88,7 @@ def _with_rows(work: Path, *rows: str):
 
 def make_foreign_subject(folder: Path, config: dict) -> None:
     """R01 as the other lab exported it: CSV, own names, N*mm, mm, quaternion, 120 Hz."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     twin = copy.deepcopy(config["twin_hhi"])
     twin.update(sample_rate_hz=120, physics_substeps=9)

@@ -42,10 +42,10 @@ class CliError(SystemExit):
 
 # ----------------------------------------------------------------------------- helpers
 def _section(args: argparse.Namespace, name: str) -> Any:
-    """The config section ``name`` as the stage's typed model (:func:`hapsal.config.typed`):
+    """The config section ``name`` as the stage's typed model (:func:`hapsal.config_models.typed`):
     the part --params-json holds (nothing merged in), or --config merged over the defaults;
     either way validated once, here (:mod:`hapsal.config`)."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     return typed(name, _section_dict(args, name), _section_source(args))
 
@@ -107,7 +107,7 @@ def _subject_io(args: argparse.Namespace) -> Any:
 
 
 def _typed_io(io_cfg: dict, what: str) -> Any:
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     return typed("io", io_cfg, what, extra=("subject",))
 

@@ -66,7 +66,7 @@ def _alpha(value: float, what: str = "--alpha") -> float:
     """``statistics.alpha`` as the rule passes it (``--alpha``, required, like ``hapsal
     paper-comparison --alpha``), checked against the statistics schema. Never read from the
     config of the current directory: a stage takes its config from its rule (issue 24)."""
-    from hapsal.config import params_section
+    from hapsal.config_models import params_section
 
     return params_section("statistics", {"alpha": value}, what=what).alpha
 
@@ -75,7 +75,7 @@ def _classification_part(args: argparse.Namespace, *path: str) -> Any:
     """``classification.<path>`` of the rule's ``--params-json`` (the part of the
     classification section the rule passes, nested as in the section), typed (e.g.
     :class:`~hapsal.config_models.Bootstrap`)."""
-    from hapsal.config import params_section
+    from hapsal.config_models import params_section
 
     node = params_section("classification", json.loads(args.params_json))
     for key in path:

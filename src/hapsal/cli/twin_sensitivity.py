@@ -29,7 +29,7 @@ AGREEMENT = "segmentation_agreement_hhi.csv"
 def _sensitivity(args: argparse.Namespace) -> TwinSensitivity:
     """The ``twin_sensitivity`` section of ``--params-json`` as its typed model (the
     Snakefile validated and coerced it, :func:`hapsal.twin.variants.coerce_section`)."""
-    from hapsal.config import typed
+    from hapsal.config_models import typed
 
     return typed("twin_sensitivity", json.loads(args.params_json), "--params-json")
 

@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from hapsal.config import typed
+from hapsal.config_models import typed
 from hapsal.hri.task_metrics import METRICS, trial_task_metrics
 from hapsal.twin.hri.loop import simulate_validation_trial
 from hapsal.twin.hri.plans import target_xy, validation_plan
@@ -124,7 +124,7 @@ def deviation_variants(cfg: TwinHri) -> dict[str, TwinHri]:
     """Variant name -> its full ``twin_hri`` model, in table order (module docstring).
 
     Each variant is ``cfg``'s mapping with its reading(s) changed, typed again
-    (:func:`hapsal.config.typed`); every section a variant changes must have been passed."""
+    (:func:`hapsal.config_models.typed`); every section a variant changes must have been passed."""
     for key in (*OLD_READINGS, *(k for k, _ in ALTERNATIVES.values())):
         _read(cfg, key.rpartition(".")[0])  # the sub-section a variant edits was passed
     base = cfg.as_dict()

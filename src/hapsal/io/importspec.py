@@ -147,7 +147,7 @@ def subject_io(io_cfg: Mapping[str, Any], spec: Mapping[str, Any] | None,
     the per-subject keys (:data:`SUBJECT_KEYS`) go under ``subject`` together with
     ``import_spec`` (the file). Without a spec the global section is returned unchanged.
     Works on the validated io mapping (what the workflow passes as the subject's io); a
-    stage types the result (:func:`hapsal.config.typed`) before reading it.
+    stage types the result (:func:`hapsal.config_models.typed`) before reading it.
     """
     out = copy.deepcopy(dict(io_cfg))
     if not spec:

@@ -670,7 +670,7 @@ def load_trial(path: Path, study: str, io_cfg: Io,
     (:func:`hapsal.io.plausibility.run_checks`, ``io_cfg.checks``). ``io_cfg`` is the typed
     ``io`` section (:class:`~hapsal.config_models.Io`), merged with the subject's
     ``import.yaml`` (:func:`hapsal.io.importspec.subject_io`, then
-    :func:`hapsal.config.typed`; its ``subject`` block is a plain mapping). ``subject``
+    :func:`hapsal.config_models.typed`; its ``subject`` block is a plain mapping). ``subject``
     (the subject sheet's id) must match the sidecar's ``subject`` if it has one.
 
     The frame is float64 with canonical columns (``ctrl_*`` last, pHRI only). ``meta`` is

@@ -72,7 +72,7 @@ def _study_cfg(cfg: Segmentation | SegmentationHhi | SegmentationHri,
     if not isinstance(cfg, want):
         raise TypeError(f"segmentation config for study {study!r}: got "
                         f"{type(cfg).__name__}; pass the typed segmentation section "
-                        f"(hapsal.config.typed) or its {want.__name__} part")
+                        f"(hapsal.config_models.typed) or its {want.__name__} part")
     return cfg
 
 

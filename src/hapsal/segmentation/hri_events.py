@@ -110,8 +110,8 @@ def _events_cfg(cfg: Segmentation | SegmentationHri | SegmentationEvents
     if isinstance(cfg, SegmentationHri):
         cfg = cfg.events
     if not isinstance(cfg, SegmentationEvents):
-        raise TypeError(f"segmentation.hri.events config: got {type(cfg).__name__}; pass "
-                        "the typed segmentation section (hapsal.config.typed) or a part of it")
+        raise TypeError(f"segmentation.hri.events config: got {type(cfg).__name__}; pass the "
+                        "typed segmentation section (hapsal.config_models.typed) or a part of it")
     return cfg
 
 

@@ -222,7 +222,7 @@ def variant_config(twin_cfg: Mapping, values: Mapping[str, float]) -> dict:
 
     Derived on the section's mapping (a rule's JSON, or a typed section's ``as_dict()``),
     since the result is written out (the variant's twin_hhi.json) and passed on as a rule's
-    ``--params-json``; the twin types it where it simulates (:func:`hapsal.config.typed`)."""
+    ``--params-json``; the twin types it where it simulates (:func:`hapsal.config_models.typed`)."""
     out = copy.deepcopy(dict(twin_cfg))
     for dotted, v in values.items():
         set_parameter(out, dotted, v)

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from hapsal.config import load_workflow_config, typed
-from hapsal.config_models import ResolutionProbabilities, build
+from hapsal.config import load_workflow_config
+from hapsal.config_models import ResolutionProbabilities, build, typed
 from hapsal.twin import hhi
 from hapsal.twin import variants as ts
 from hapsal.twin.hhi.draws import ar1_filter

@@ -10,7 +10,8 @@ import pandas as pd
 import pytest
 from twin_data import edited, with_mode, with_scenario
 
-from hapsal.config import ConfigError, typed, validate_section
+from hapsal.config import ConfigError, validate_section
+from hapsal.config_models import typed
 from hapsal.torque.summation import torque_table
 from hapsal.twin import hhi
 
@@ -374,7 +375,7 @@ def test_simulated_truth_conflicts_stay_where_the_object_does_not_move_considera
 def test_a_key_the_rule_did_not_pass_is_an_error_naming_it(cfg):
     """The twin reads its section by attribute (issue 24): a key missing from the rule's
     ``--params-json`` is a ConfigError naming it and the fix, not a silent default."""
-    from hapsal.config import params_section
+    from hapsal.config_models import params_section
 
     passed = copy.deepcopy(cfg.as_dict())
     del passed["agents"]["tremor_cutoff_hz"]

@@ -99,7 +99,8 @@ def test_a_sub_section_the_rule_dropped_is_a_config_error_naming_it():
     naming the key and the fix, not a KeyError."""
     import json
 
-    from hapsal.config import ConfigError, params_section
+    from hapsal.config import ConfigError
+    from hapsal.config_models import params_section
 
     passed = params_section("twin_hri", json.loads(json.dumps(
         {k: v for k, v in RAW.items() if k != "validation"})))

@@ -11,7 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from hapsal.config import section_from_file, typed
+from hapsal.config import section_from_file
+from hapsal.config_models import typed
 from hapsal.protocol import expected_sequence
 
 if TYPE_CHECKING:
@@ -21,7 +22,7 @@ if TYPE_CHECKING:
 def load_config(path: str | Path) -> TwinHhi:
     """The ``twin_hhi`` section of the YAML file ``path`` (e.g. config/sections/twin_hhi.yaml),
     validated against its schema (:func:`hapsal.config.validate_section`), as the typed
-    model the twin takes (:func:`hapsal.config.typed`).
+    model the twin takes (:func:`hapsal.config_models.typed`).
 
     This is a boundary, as the CLI is: the file is read here, so it is checked here, once;
     the twin's functions take the section it returns and do not check it again."""

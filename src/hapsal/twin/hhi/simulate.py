@@ -88,7 +88,7 @@ def simulate_subject(cfg: TwinHhi, subject: str, seed: int,
     The dyad is drawn once from the subject seed; trial k uses :func:`trial_seed`(seed, k).
     ``cfg`` is a *validated* ``twin_hhi`` section as its typed model: the boundary checks
     it once (the CLI's ``--params-json`` / ``--config``, :func:`hapsal.twin.hhi.load_config`
-    for a file, :func:`hapsal.config.validate_section` then :func:`hapsal.config.typed` for
+    for a file, :func:`hapsal.config.validate_section` then :func:`hapsal.config_models.typed` for
     a dict built by hand); it is not checked again here. The cross-field rules the schema
     cannot state are the twin's own and still raise on the way (draws, script, body and
     loop set-up).

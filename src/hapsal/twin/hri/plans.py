@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hapsal.config import or_default, section_from_file, typed
+from hapsal.config import or_default, section_from_file
+from hapsal.config_models import typed
 from hapsal.protocol import PAPER_CONDITIONS
 
 if TYPE_CHECKING:
