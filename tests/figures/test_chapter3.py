@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from recorded_data import hri_trial
 
@@ -41,3 +42,29 @@ def test_figure_3_9_shades_exactly_the_given_truth(tmp_path, monkeypatch):
     # first column (force and prediction panels): the two truth segments; second: none
     assert spans[0] == spans[2] == [(0.2, 0.8), (1.0, 1.6)]
     assert spans[1] == spans[3] == []
+
+
+def test_figure_3_9_reads_a_recorded_csv_trial_through_the_subjects_io(tmp_path, monkeypatch):
+    """A recorded validation subject's trial (another lab's CSV, time in ms, own column
+    names, a partial sidecar, import.yaml) is read as its torque job reads it; without the
+    io, the same CSV is not a Parquet file the twin would write."""
+    from io_data import io_section, typed_io
+    from recorded_data import recorded_hri_subject
+
+    from hapsal.io.importspec import load_import_spec, subject_io
+
+    csv = recorded_hri_subject(tmp_path / "RV09")
+    spec = tmp_path / "RV09" / "import.yaml"
+    io_cfg = typed_io(subject_io(io_section(), load_import_spec(spec, "hri"), spec))
+    table, meta = chapter3.read_online_trial(csv, io_cfg, "RV09")
+    assert len(table) == 300 and table["time"].iloc[-1] == pytest.approx(299 / 125.0)
+    assert table["H_Fx"].iloc[0] == pytest.approx(1.0 + 0.1 * np.sin(0.0 + 2))
+    assert meta["scenario"] == "TS1" and "H" in meta["sensors"]
+    figs = []
+    monkeypatch.setattr(chapter3, "save", lambda fig, stem: figs.append(fig))
+    chapter3.figure_online_trials([csv], tmp_path / "fig", io_cfg=io_cfg, subject="RV09")
+    force_axis = figs[0].axes[0]
+    assert [ln.get_label() for ln in force_axis.lines] == ["F_Hx", "F_Hy", "F_Rx", "F_Ry"]
+    assert force_axis.lines[0].get_ydata()[0] == pytest.approx(1.0 + 0.1 * np.sin(2))
+    with pytest.raises(Exception, match="(?i)parquet|magic"):
+        chapter3.read_online_trial(csv)

@@ -283,3 +283,36 @@ def test_duplicate_and_unplanned_trial_files_of_a_recorded_subject(tmp_path):
         assert ("subject R01: trial T01 has 2 files: recorded/R01/T01.parquet and "
                 "recorded/R01/T01.csv. Fix: keep one of them (move the other out of "
                 "'recorded/R01').") in proc.stdout + proc.stderr
+
+
+def test_figure_3_9_of_a_recorded_validation_subject_reads_its_trials_through_its_io(
+        tmp_path):
+    """Fig. 3.9 draws the first validation subject's C3 trials; when that subject is
+    recorded (CSV, import.yaml), the figure job is passed the subject's io and declares its
+    import.yaml, as the subject's torque and task-metrics jobs are; a simulated subject's
+    figure job gets no io (its Parquet and sidecars are read as the twin wrote them)."""
+    from recorded_data import recorded_hri_subject
+
+    work = copy_repo(tmp_path / "fig39")
+    folder = work / "recorded/RV00"
+    recorded_hri_subject(folder)  # T01.csv and import.yaml; the plan's trials as names
+    for k in range(1, 16):  # the tiny plan's 15 validation trials (C1-C3, C3_oracle)
+        (folder / f"V{k:02d}.csv").write_text("x\n")  # DAG building only looks at names
+        (folder / f"V{k:02d}.json").write_text("{}\n")  # a validation trial's condition
+    (folder / "T01.csv").unlink()
+    (folder / "T01.json").unlink()
+    sheet = work / "config/test/subjects.tsv"
+    rows = sheet.read_text().splitlines()
+    first_valid = next(i for i, r in enumerate(rows) if "\tvalidation\t" in r)
+    target = ("-n", "-p", "--forcerun", "figures_chapter3", "results/figures/fig3_9_online_c3.png")
+    simulated = snakemake(work, *target).stdout
+    assert "hapsal figure chapter3" in simulated and "--io-json" not in simulated.split(
+        "hapsal figure chapter3")[1].split("\n\n")[0]
+    rows.insert(first_valid, "RV00\thri\tvalidation\trecorded\t\trecorded/RV00")
+    sheet.write_text("\n".join(rows) + "\n")
+    out = snakemake(work, *target).stdout
+    job = out[out.index("rule figures_chapter3"):]
+    job = job[:job.index("hapsal figure chapter3")] + job[job.index("hapsal figure chapter3"):
+                                                          ].split("\n\n")[0]
+    assert "recorded/RV00/import.yaml" in job and "recorded/RV00/V03.csv" in job
+    assert "--subject RV00 --io-json" in job

@@ -182,6 +182,25 @@ def raw_meta_files(subject, study, trials):
     return _sheet.raw_meta_files(SUBJECTS, IMPORT_SPECS, study, subject, trials)
 
 
+def _fig39_recorded():
+    """Fig. 3.9's subject (the first validation subject) if it is recorded, else None."""
+    s = HRI_VALID_SUBJECTS[0] if HRI_VALID_SUBJECTS else None
+    return s if s is not None and SUBJECTS.loc[s]["source"] != "simulated" else None
+
+
+def fig39_io_flag():
+    """A recorded Fig. 3.9 subject's io: its trials are read as its torque job reads them."""
+    s = _fig39_recorded()
+    return "" if s is None else _params.io_args(SUBJECT_IO[s], s)
+
+
+def fig39_meta_files():
+    """A recorded Fig. 3.9 subject's import.yaml and sidecars (none for the twin's)."""
+    s = _fig39_recorded()
+    trials = [Path(t).stem for t in hri_fig39_trials()]
+    return [] if s is None else import_files(s, "hri", trials)
+
+
 def feature_trial(subject, trial):
     return _sheet.feature_trial(SUBJECTS, SHEET_PATH, subject, trial)
 

@@ -106,6 +106,8 @@ rule figures_chapter3:
         confusion="results/hri/classification/WPB_rf/confusion.csv",
         trials=lambda w: hri_fig39_trials(),
         truth=lambda w: hri_fig39_truth(),
+        # a recorded subject's import.yaml and sidecars (its trials are read through them)
+        meta=lambda w: fig39_meta_files(),
         metrics="results/tables/task_metrics_hri.csv",
         tukey="results/tables/tukey_hri.csv",
         tukey_oracle=lambda w: (
@@ -134,8 +136,9 @@ rule figures_chapter3:
             f"--tukey-oracle {input.tukey_oracle[0]}" if input.tukey_oracle else ""
         ),
         out=lambda w, output: out_dir(output),
+        io=lambda w: fig39_io_flag(),
     shell:
         "hapsal figure chapter3 --confusion {input.confusion} --trials {input.trials}"
         " --truth {input.truth} --metrics {input.metrics} --tukey {input.tukey}"
         " --out-dir {params.out}"
-        " {params.oracle} > {log} 2>&1"
+        " {params.oracle} {params.io} > {log} 2>&1"

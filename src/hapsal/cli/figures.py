@@ -6,6 +6,8 @@ import argparse
 import json
 from pathlib import Path
 
+from hapsal.cli import _add_raw_io_args, _raw_io
+
 
 def _wrench(args: argparse.Namespace) -> None:
     from hapsal.figures.chapter2 import figure_wrench_patterns
@@ -39,7 +41,8 @@ def _chapter3(args: argparse.Namespace) -> None:
     from hapsal.figures.chapter3 import chapter3_figures
 
     chapter3_figures(args.confusion, args.trials, args.metrics, args.tukey, args.out_dir,
-                     tukey_oracle=args.tukey_oracle, truth=args.truth)
+                     tukey_oracle=args.tukey_oracle, truth=args.truth, io_cfg=_raw_io(args),
+                     subject=args.subject)
 
 
 def add_figure_commands(sub, add_config_args) -> None:
@@ -75,4 +78,5 @@ def add_figure_commands(sub, add_config_args) -> None:
     q.add_argument("--tukey", required=True)
     q.add_argument("--tukey-oracle", default=None, help="all-conditions Tukey (C3_oracle)")
     q.add_argument("--out-dir", required=True)
-    q.set_defaults(func=_chapter3)
+    _add_raw_io_args(q)  # a recorded subject's trials: read through its io, as its torque job
+    q.set_defaults(study="hri", func=_chapter3)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -13,6 +14,9 @@ import pandas as pd
 from hapsal.figures.chapter2 import figure_confusions
 from hapsal.figures.style import plt, save
 from hapsal.torque.summation import sensor_to_object
+
+if TYPE_CHECKING:
+    from hapsal.config_models import Io
 
 PRED_NAMES = {0: "None", 1: "WH", 2: "CD", 3: "CP"}
 METRICS = (("V_AVE", "V_AVE (m/s)"), ("TCT", "TCT (s)"), ("F_H_AVE", "F_H_AVE (N)"),
@@ -56,22 +60,36 @@ def match_truth(trials: Sequence[str | Path],
     return [by_key.get(k) for k in keys]
 
 
+def read_online_trial(path: str | Path, io_cfg: Io | None = None,
+                      subject: str | None = None) -> tuple[pd.DataFrame, dict]:
+    """A Fig. 3.9 trial as (table, sidecar): the twin's Parquet and JSON as written, or,
+    with the subject's io (``io_cfg``: a recorded subject), read through
+    :func:`hapsal.io.readers.load_trial` like its torque job, so a trial in any documented
+    format (CSV, units, a sidecar completed from import.yaml) draws the same figure."""
+    path = Path(path)
+    if io_cfg is None:
+        return pd.read_parquet(path), json.loads(path.with_suffix(".json").read_text())
+    from hapsal.io.readers import load_trial
+
+    return load_trial(path, "hri", io_cfg, subject)
+
+
 def figure_online_trials(trials: Sequence[str | Path], stem: str | Path,
-                         truth: Sequence[str | Path] = ()) -> None:
+                         truth: Sequence[str | Path] = (), io_cfg: Io | None = None,
+                         subject: str | None = None) -> None:
     """Figure 3.9: human and robot xy forces (object frame) with raw and voted predictions.
 
     The ground-truth behaviour of a trial, if ``truth`` holds its ``<trial>.truth.csv``
     (:func:`match_truth`; simulated trials), is shaded as in the paper; a trial without one
     is drawn unshaded. Vertical lines mark the logged events (robot proactive: green, back
-    to follower: red, new target on the screen: black dotted).
+    to follower: red, new target on the screen: black dotted). ``io_cfg``/``subject``: read
+    a recorded subject's trials through its io (:func:`read_online_trial`).
     """
     truths = match_truth(trials, truth)
     fig, axes = plt.subplots(2, len(trials), figsize=(4.0 * len(trials), 4.8), squeeze=False,
                              sharex="col")
     for col, path in enumerate(trials):
-        path = Path(path)
-        meta = json.loads(path.with_suffix(".json").read_text())
-        t = pd.read_parquet(path)
+        t, meta = read_online_trial(path, io_cfg, subject)
         time = t["time"].to_numpy()
         segs = [] if truths[col] is None else list(pd.read_csv(truths[col]).itertuples())
         ev = meta.get("events", {})
@@ -168,12 +186,14 @@ def figure_task_metrics(metrics: pd.DataFrame, tukey: pd.DataFrame, stem: str | 
 def chapter3_figures(confusion: str | Path, trials: Sequence[str | Path], metrics: str | Path,
                      tukey: str | Path, out_dir: str | Path,
                      tukey_oracle: str | Path | None = None,
-                     truth: Sequence[str | Path] = ()) -> None:
+                     truth: Sequence[str | Path] = (), io_cfg: Io | None = None,
+                     subject: str | None = None) -> None:
     """Figures 3.7, 3.9 and 3.10 from exactly these files (``truth``: the ground truth of
-    some of ``trials``, shaded in Fig. 3.9)."""
+    some of ``trials``, shaded in Fig. 3.9; ``io_cfg``/``subject``: the trials' subject is
+    recorded, read through its io)."""
     out = Path(out_dir)
     figure_confusions([(confusion, "RF, WPB (WH/CD/CP)")], out / "fig3_7_confusion")
-    figure_online_trials(trials, out / "fig3_9_online_c3", truth)
+    figure_online_trials(trials, out / "fig3_9_online_c3", truth, io_cfg, subject)
     figure_task_metrics(pd.read_csv(metrics), pd.read_csv(tukey), out / "fig3_10_task_metrics",
                         tukey_oracle=None if tukey_oracle is None else pd.read_csv(tukey_oracle))
 

@@ -216,7 +216,7 @@ def raw_io_flag(config: dict, io_json: str, study: str, subject: str) -> str:
     raw sidecars and tables are read as the torque stage reads them; empty otherwise."""
     if study != "hri" or config["segmentation"]["hri"]["method"] != "events":
         return ""
-    return _io_args(io_json, subject)
+    return io_args(io_json, subject)
 
 
 def recorded_io_flag(io_json: str, subject: str, spec: Any) -> str:
@@ -226,10 +226,10 @@ def recorded_io_flag(io_json: str, subject: str, spec: Any) -> str:
     (``spec`` None: the twin's sidecars are complete)."""
     if spec is None:
         return ""
-    return _io_args(io_json, subject)
+    return io_args(io_json, subject)
 
 
-def _io_args(io_json: str, subject: str) -> str:
+def io_args(io_json: str, subject: str) -> str:
     """``--subject S --io-json JSON``, shell-quoted: how a stage gets a subject's own io."""
     return f"--subject {shlex.quote(subject)} --io-json {shlex.quote(io_json)}"
 
