@@ -30,10 +30,9 @@ def _validation_sidecar(path: str, io_cfg: Io | None, subject: str | None) -> di
     if io_cfg is None:
         meta = _read_json(path)
     else:
-        from hapsal.io.importspec import sidecar_defaults
-        from hapsal.io.readers import read_sidecar
+        from hapsal.io.readers import read_trial_sidecar
 
-        meta = read_sidecar(Path(path), sidecar_defaults(io_cfg, "hri", path, subject))
+        meta = read_trial_sidecar(Path(path), "hri", io_cfg, subject)
     missing = [k for k in TRIAL_KEYS if meta.get(k) is None]
     if missing:
         raise CliError(

@@ -51,6 +51,7 @@ __all__ = [
     "convert_units",
     "load_trial",
     "read_sidecar",
+    "read_trial_sidecar",
     "read_table",
     "resolve_units",
     "sidecar_path",
@@ -372,6 +373,17 @@ def read_sidecar(path: Path, defaults: Mapping[str, Any] | None = None) -> dict:
     sidecar file itself may be absent.
     """
     return _read_sidecar(path, defaults)[0]
+
+
+def read_trial_sidecar(path: Path, study: str, io_cfg: Io | None,
+                       subject: str | None = None) -> dict:
+    """The sidecar of raw trial ``path`` as :func:`load_trial` reads it: with the subject's
+    typed io (``io_cfg``, merged with its import.yaml) its missing keys come from the import
+    spec (:func:`hapsal.io.importspec.sidecar_defaults`); without, the file as it is."""
+    from hapsal.io.importspec import sidecar_defaults
+
+    defaults = None if io_cfg is None else sidecar_defaults(io_cfg, study, path, subject)
+    return read_sidecar(sidecar_path(Path(path)), defaults)
 
 
 def _read_sidecar(path: Path, defaults: Mapping[str, Any] | None

@@ -636,13 +636,11 @@ def load_event_inputs(raw_path: str | Path, io_cfg: Io | None = None,
     (:func:`hapsal.io.readers.read_sidecar`), the table through its column map, units and
     time source (:func:`hapsal.io.readers.load_trial`).
     """
-    from hapsal.io.importspec import sidecar_defaults
-    from hapsal.io.readers import load_trial, read_sidecar, read_table, sidecar_path
+    from hapsal.io.readers import load_trial, read_table, read_trial_sidecar, sidecar_path
 
     raw_path = Path(raw_path)
     spath = sidecar_path(raw_path)
-    defaults = None if io_cfg is None else sidecar_defaults(io_cfg, "hri", raw_path, subject)
-    meta = read_sidecar(spath, defaults)
+    meta = read_trial_sidecar(raw_path, "hri", io_cfg, subject)
     # a recorded subject's io carries its import.yaml block (a plain dict) as `subject`
     spec = (getattr(io_cfg, "subject", None) or {}).get("import_spec")
     # without a spec the sidecar must exist (read_sidecar says so); with one it may not
