@@ -9,6 +9,7 @@ building the DAG.
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -42,5 +43,7 @@ def test_a_key_whose_only_passing_site_is_removed_stops_the_load(tmp_path):
                                   'stage_params("statistics", "alpha", "rm_correction")'))
     proc = _list_rules(work, "--configfile", "config/test/config.yaml")
     assert proc.returncode != 0
-    assert ("config: statistics.effect_size: read by no rule (no stage_params(...) passes "
-            "it). Fix: pass each to the stage that reads it") in proc.stderr
+    # the key left out is named (with any other statistics key the narrowed call drops)
+    assert re.search(r"config: (statistics\.\w+, )*statistics\.effect_size(, statistics\.\w+)*"
+                     r": read by no rule \(no stage_params\(\.\.\.\) passes (it|them)\)\. Fix: "
+                     r"pass each to the stage that reads it", proc.stderr), proc.stderr
