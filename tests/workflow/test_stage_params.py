@@ -27,8 +27,10 @@ def _list_rules(cwd: Path, *extra: str) -> subprocess.CompletedProcess:
 
 @pytest.mark.parametrize("extra", [(), ("--configfile", "config/test/config.yaml")],
                          ids=["default", "tiny"])
-def test_every_key_of_the_shipped_configs_is_passed_to_a_stage(extra):
-    proc = _list_rules(ROOT, *extra)
+def test_every_key_of_the_shipped_configs_is_passed_to_a_stage(extra, tmp_path):
+    # in a copy with an empty raw/: the checkout's raw/ may hold a finished default run's
+    # subjects, which the tiny config's sheet does not list (an orphan-folder error)
+    proc = _list_rules(copy_repo(tmp_path / "wf"), *extra)
     assert proc.returncode == 0, proc.stderr
     assert "read by no rule" not in proc.stdout + proc.stderr
     assert "train_rf_hhi" in proc.stdout
