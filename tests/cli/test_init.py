@@ -110,3 +110,18 @@ def test_resources_line_reports_cpu_and_start_up_in_the_format_benchmarks_parse(
                   r"started; peak RSS ([\d.]+) MB", line)
     assert m is not None, line
     assert float(m[1]) > 0.0 and float(m[2]) > 1.0  # this test process: some CPU, > 1 MB
+
+
+def test_building_the_parser_imports_no_scientific_stack_beyond_numpy():
+    # every job builds the whole parser before its stage starts (docs/speed.md, start-up):
+    # a help text or default taken from a module that imports pandas costs every job
+    import subprocess
+    import sys
+
+    heavy = ("pandas", "pyarrow", "sklearn", "scipy", "matplotlib", "statsmodels",
+             "pingouin", "pydantic", "numba", "onnxruntime")
+    code = ("import sys; from hapsal.cli import build_parser; build_parser(); "
+            f"print(','.join(m for m in {heavy!r} if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "", f"building the parser imported {out}"

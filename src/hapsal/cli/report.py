@@ -292,7 +292,7 @@ def _check_readme(args: argparse.Namespace) -> None:
 
 def add_glance_commands(sub) -> None:
     """Register ``hapsal report glance`` and ``hapsal report check-readme``."""
-    from hapsal.report.glance import INPUTS
+    from hapsal.report.comparison_inputs import GLANCE_INPUTS as INPUTS  # no pandas
 
     roles = "\n".join(f"  {role:<28} {what}" for role, what in INPUTS.items())
     p = sub.add_parser("report", help="results at a glance: render, compare with the README")

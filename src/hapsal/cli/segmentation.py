@@ -143,10 +143,12 @@ def add_commands(sub) -> None:
     p.add_argument("--raw", nargs="+", default=None,
                    help="pHRI: raw trials (with .json sidecars), one per input, for the events")
     _add_raw_io_args(p)
-    from hapsal.hri.controller import Q_STARTS
-    from hapsal.segmentation.hri_events import Q_START_DEFAULT
+    # the controller's constants, not hri_events (which imports pandas): building the
+    # parser stays free of the scientific stack (docs/speed.md, start-up cost)
+    from hapsal.hri.controller import Q_STARTS, ControllerParams
 
-    p.add_argument("--q-start", choices=Q_STARTS, default=Q_START_DEFAULT,
+    p.add_argument("--q-start", choices=Q_STARTS,
+                   default=ControllerParams.__dataclass_fields__["q_start"].default,
                    help="pHRI events: Q_START of eq. 3.2 as the recording controller read it "
                    "(twin_hri.controller.q_start; the workflow passes it): trial_start = "
                    "object position at the start message, estimate = at the turn proactive")

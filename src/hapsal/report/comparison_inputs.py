@@ -46,3 +46,15 @@ INPUTS: dict[str, str] = {
     "cohort_redraws_summary_hri": "optional: statements and reductions over the re-drawn "
                                   "validation cohorts of the last cohort_redraws_hri run",
 }
+
+#: Input roles of ``results/at_a_glance.md`` (:mod:`hapsal.report.glance`), here for the
+#: same reason: ``hapsal report glance --help`` lists them without importing pandas.
+GLANCE_INPUTS: dict[str, str] = {
+    "reference": "the paper's figures (config/paper_reference.yaml)",
+    "config_used": "the run's whole config (provenance/config_used.yaml)",
+    "provenance": "a .prov.json sidecar of the run: names its commit",
+    **{role: INPUTS[role] for role in (
+        "classification_hhi", "loso_hhi", "segmentation_agreement_hhi",
+        "ci_hri", "metrics_hri", "task_metrics_hri", "tukey_hri")},
+    "segmentation_agreement_hri": "pHRI segmentation vs ground truth",
+}

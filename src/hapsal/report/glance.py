@@ -37,15 +37,7 @@ END = "<!-- glance:end -->"
 
 #: Role -> what the file is. The places are the caller's: the rule passes its declared
 #: inputs (the workflow's layout: ``workflow/glance_inputs.yaml``).
-INPUTS: dict[str, str] = {
-    "reference": "the paper's figures (config/paper_reference.yaml)",
-    "config_used": "the run's whole config (provenance/config_used.yaml)",
-    "provenance": "a .prov.json sidecar of the run: names its commit",
-    **{role: comparison_inputs.INPUTS[role] for role in (
-        "classification_hhi", "loso_hhi", "segmentation_agreement_hhi",
-        "ci_hri", "metrics_hri", "task_metrics_hri", "tukey_hri")},
-    "segmentation_agreement_hri": "pHRI segmentation vs ground truth",
-}
+INPUTS = comparison_inputs.GLANCE_INPUTS  # role -> what the file is
 #: Roles each row needs (a row is rendered when all of them are given).
 REQUIRED = ("reference", "config_used", "provenance")
 
