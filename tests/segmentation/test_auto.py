@@ -145,6 +145,43 @@ def test_a_compromise_ending_is_matched_to_the_gave_way_alternative():
     assert table_only.attrs["sequence"] == "table"
 
 
+# The held state across holds (hapsal.segmentation.auto._held_state), hand-worked at 100 Hz:
+# hold 0 from 0 s (its first 0.4 s still settling at -3.8 N, then -2.7 N), a movement
+# 4-5 s, hold 1 from 5 s, a conflict push to -15 N at 8-9 s in hold 1.
+def _two_holds(hold1_level):
+    time = np.arange(0.0, 10.0, 0.01)
+    x = np.where(time < 0.4, -3.8, -2.7)
+    x = np.where(time >= 5.0, hold1_level, x)
+    x = np.where((time >= 8.0) & (time < 9.0), -15.0, x)
+    quiet = ~((time >= 4.0) & (time < 5.0))
+    k = (time >= 5.0).astype(np.intp)
+    return x, time, k, np.array([0.0, 5.0]), quiet
+
+
+def test_a_hold_after_a_movement_compares_with_the_previous_holds_settled_state():
+    from hapsal.segmentation.auto import _held_state
+
+    # hold 1's level -0.3 N is 2.4 N from hold 0's settled -2.7 N (below the 3-N core):
+    # a squeeze that changed during the movement is hold 1's own held state. (Compared
+    # with hold 0's settling window, -3.8 N, it would differ by 3.5 N and inherit it.)
+    x, time, k, t_begin, quiet = _two_holds(-0.3)
+    ref = _held_state(x, time, k, t_begin, quiet, 0.4, 3.0)
+    assert np.allclose(ref[time < 5.0], -2.7)  # pass 2: the settled median of hold 0
+    assert np.allclose(ref[time >= 5.0], -0.3)
+    dep = np.abs(x - ref)
+    assert time[np.argmax(dep > 3.0)] == pytest.approx(8.0)  # the push, not the hold's start
+
+
+def test_a_hold_that_gave_way_under_a_conflict_keeps_the_previous_held_state():
+    from hapsal.segmentation.auto import _held_state
+
+    # hold 1 opens 5.3 N from hold 0's held state (above the 3-N core): the partners still
+    # oppose each other after the movement, so the conflict's reference stays hold 0's
+    x, time, k, t_begin, quiet = _two_holds(-8.0)
+    ref = _held_state(x, time, k, t_begin, quiet, 0.4, 3.0)
+    assert np.allclose(ref, -2.7)
+
+
 # The two readings of a translation conflict's direction (segmentation.hhi.conflict_axes).
 # A lateral push against a hold: E pushes +y at its handle (z = +0.2 m), S holds with -y at
 # z = -0.2 m, so the handle forces form a couple C = tau_c_E_x + tau_c_S_x = -0.4 f about x

@@ -261,34 +261,39 @@ def _held_state(x: np.ndarray, time: np.ndarray, k: np.ndarray, t_begin: np.ndar
     samples of the hold up to ``reference_s`` before its first such departure (the whole
     hold when there is none), so a post-movement transient in the first window does not
     bias the reference; pass 1 remains where pass 2 has no sample. A squeeze that drifts is
-    re-read at every hold (Section 2.1.5 segments "changes in forces").
+    re-read at every hold (Section 2.1.5 segments "changes in forces"). A hold whose
+    first window departs by more than ``core_level`` from the previous hold's held state
+    (its final, pass-2 reference) keeps that state: the movement was made while the
+    partners still opposed each other (the hold gave way, the conflict goes on). The holds
+    are therefore read one after another.
     """
     n_h = t_begin.size
     first = quiet & (time < t_begin[k] + reference_s)
-    ref1 = _hold_reference(x, k, first, n_h)
-    # A movement made while the partners still oppose each other (the hold gave way, the
-    # conflict goes on) does not start a new held state: a hold whose first window departs
-    # from the previous hold's reference by more than ``core_level`` inherits it (loop
-    # over the holds, tens per trial, not samples).
     x2 = x.reshape(x.shape[0], -1)
-    r1 = ref1.reshape(x2.shape)
-    starts = np.flatnonzero(np.diff(np.concatenate([[-1], k])) != 0)
-    level = {int(k[i]): r1[i] for i in starts}
-    for j in sorted(level)[1:]:
-        prev = level[j - 1] if j - 1 in level else None
-        if prev is not None and np.linalg.norm(level[j] - prev) > core_level:
-            level[j] = prev
-    r1 = np.stack([level[int(j)] for j in k]) if len(level) else r1
-    ref1 = r1.reshape(x.shape)
-    dep = np.abs(x - ref1) if x.ndim == 1 else np.linalg.norm(x - ref1, axis=1)
-    # a departure inside pass 1's own window is no conflict (pass 1's premise: no primitive
-    # begins there) but the settling of the hold itself, e.g. a squeeze still building up
-    # as the lift ends; counting it would leave the whole hold on pass 1's biased median
-    hit = quiet & ~first & (dep > core_level)
-    t_hit = np.full(n_h, np.inf)
-    np.minimum.at(t_hit, k[hit], time[hit])
-    before = quiet & (time < t_hit[k] - reference_s)
-    return _hold_reference(x, k, before, n_h, fallback=ref1)
+    ref1 = _hold_reference(x, k, first, n_h).reshape(x2.shape)
+    bounds = np.searchsorted(k, np.arange(n_h + 1))  # holds are contiguous in time
+    held = np.full((n_h, x2.shape[1]), np.nan)
+    # One hold after another (tens per trial, not samples): whether a hold inherits
+    # depends on the previous hold's final reference.
+    for j in range(n_h):
+        lo, hi = bounds[j], bounds[j + 1]
+        if lo == hi:  # a hold without samples (two movement ends in one sample)
+            held[j] = held[j - 1] if j else np.nan
+            continue
+        level = ref1[lo]
+        if j and np.linalg.norm(level - held[j - 1]) > core_level:
+            level = held[j - 1]  # the hold gave way under a conflict: it goes on
+        seg, q, t = x2[lo:hi], quiet[lo:hi], time[lo:hi]
+        dep = np.linalg.norm(seg - level, axis=1)
+        # a departure inside pass 1's own window is no conflict (pass 1's premise: no
+        # primitive begins there) but the settling of the hold itself, e.g. a squeeze
+        # still building up as the lift ends; counting it would leave the whole hold on
+        # pass 1's biased median
+        hit = np.flatnonzero(q & ~first[lo:hi] & (dep > core_level))
+        t_hit = t[hit[0]] if hit.size else np.inf
+        use = q & (t < t_hit - reference_s)
+        held[j] = np.median(seg[use], axis=0) if use.any() else level
+    return held[k].reshape(x.shape)
 
 
 def _conflict_extent(core: np.ndarray, support: np.ndarray, dep: np.ndarray,
@@ -585,8 +590,12 @@ def match_sequence(
     Dynamic programme over (expected position, last used candidate): expected behaviour ``i``
     may take a candidate of its kind that starts after the previously chosen one and not earlier
     than its end minus ``overlap_tolerance_s`` (the overlap is clipped, and the clipped episode
-    must still last ``min_duration_s``). Maximises the number of matched expected behaviours,
-    then the total matched duration. Loops run over episodes (tens), not samples.
+    must still last ``min_duration_s``). Maximises the number of matched Table 2.1
+    behaviours, then the sum over matched slots of ``gain * (1 + duration / span)``: a
+    Table 2.1 slot has gain 1, an optional slot ``1 / (2 (m + 1))``, so a longer table
+    episode can outweigh one more optional slot (measured: counting optional slots before
+    durations fills them with more spurious episodes and lowers kappa on the twins;
+    docs/segmentation_pHHI.md). Loops run over episodes (tens), not samples.
     ``eligible[i]``, if given and not ``None``, is a boolean per candidate (in the order of
     ``candidates`` sorted by start) restricting which candidates slot ``i`` may take.
     ``optional[i]`` True marks a slot of a documented alternative: all optional slots
