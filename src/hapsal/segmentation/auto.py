@@ -227,26 +227,20 @@ def _holds(time: np.ndarray, moving: np.ndarray, ground: np.ndarray, pose: dict,
     return k, t_begin
 
 
-def _hold_reference(x: np.ndarray, k: np.ndarray, use: np.ndarray, n_holds: int,
-                    fallback: np.ndarray | None = None) -> np.ndarray:
+def _hold_reference(x: np.ndarray, k: np.ndarray, use: np.ndarray, n_holds: int) -> np.ndarray:
     """Per-sample median of ``x`` over the ``use`` samples of the sample's hold ``k``.
 
-    A hold without ``use`` samples takes ``fallback`` (per sample) if given, else the
-    previous hold's reference (the next one's for leading holds); with no ``use`` sample
-    at all, the trial's median."""
+    A hold without ``use`` samples takes the previous hold's reference (the next one's for
+    leading holds); with no ``use`` sample at all, the trial's median."""
     x2 = x.reshape(x.shape[0], -1)
     ref = np.full((n_holds, x2.shape[1]), np.nan)
     if use.any():
         med = pd.DataFrame(x2[use]).groupby(k[use]).median()
         ref[med.index.to_numpy()] = med.to_numpy()
-    empty = np.isnan(ref[:, 0])
     ref = pd.DataFrame(ref).ffill().bfill().to_numpy()
     if np.isnan(ref).all():
         ref = np.broadcast_to(np.median(x2, axis=0), ref.shape).copy()
     out = ref[k]
-    if fallback is not None:
-        fb = fallback.reshape(out.shape)
-        out = np.where(empty[k][:, None], fb, out)
     return out.reshape(x.shape)
 
 
@@ -276,10 +270,7 @@ def _held_state(x: np.ndarray, time: np.ndarray, k: np.ndarray, t_begin: np.ndar
     # One hold after another (tens per trial, not samples): whether a hold inherits
     # depends on the previous hold's final reference.
     for j in range(n_h):
-        lo, hi = bounds[j], bounds[j + 1]
-        if lo == hi:  # a hold without samples (two movement ends in one sample)
-            held[j] = held[j - 1] if j else np.nan
-            continue
+        lo, hi = bounds[j], bounds[j + 1]  # never empty: a hold holds its first sample
         level = ref1[lo]
         if j and np.linalg.norm(level - held[j - 1]) > core_level:
             level = held[j - 1]  # the hold gave way under a conflict: it goes on
