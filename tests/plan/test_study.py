@@ -15,6 +15,7 @@ from hapsal.plan.study import (
     rate_key,
     rate_runs,
     run_files,
+    split_dirs,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -67,6 +68,18 @@ def test_the_default_rate_reuses_the_classification_forest():
                                          "50": "results/hhi/rates/50/WPB_rf"}
 
 
+def test_a_split_repeating_the_default_split_reads_the_classification_forests():
+    splits = {"001": ["T03", "T01"], "002": ["T02", "T04"]}
+    dirs = split_dirs(splits, ["FSB", "WPB"], ["T01", "T03"])
+    assert dirs == {("001", "FSB"): "results/hhi/classification/FSB_rf",
+                    ("001", "WPB"): "results/hhi/classification/WPB_rf",
+                    ("002", "FSB"): "results/hhi/splits/002/FSB_rf",
+                    ("002", "WPB"): "results/hhi/splits/002/WPB_rf"}
+    # every k-th trial of the dataset's ids: the dataset decides, so nothing is mapped
+    assert set(split_dirs(splits, ["WPB"], 2).values()) == {
+        "results/hhi/splits/001/WPB_rf", "results/hhi/splits/002/WPB_rf"}
+
+
 def test_two_dyads_give_exactly_these_chapter2_runs(tmp_path):
     plan = plan_of(tmp_path, TWO_DYADS)
     assert plan.hhi_scenario == {"T01": "Sc4", "T02": "Sc5"}
@@ -86,6 +99,13 @@ def test_two_dyads_give_exactly_these_chapter2_runs(tmp_path):
     assert sorted(plan.hhi_splits.values()) == [["T01"], ["T02"]]
     assert sorted(plan.hhi_splits) == ["001", "002"]
     assert len(plan.split_runs) == 12  # 2 splits x 6 feature sets
+    # the tiny default split is T02: that draw is the classification table's forests
+    repeat = next(k for k, t in plan.hhi_splits.items() if t == ["T02"])
+    assert {plan.split_dirs[k, s] for k, s in plan.split_runs if k == repeat} == {
+        f"results/hhi/classification/{s}_rf" for s in sets}
+    assert {plan.split_dirs[k, s] for k, s in plan.split_runs if k != repeat} == {
+        f"results/hhi/splits/{k}/{s}_rf" for k in plan.hhi_splits if k != repeat
+        for s in sets}
     assert plan.hhi_rate_key == "25"
     assert plan.rate_runs == {"25": "results/hhi/classification/WPB_rf",
                               "50": "results/hhi/rates/50/WPB_rf"}

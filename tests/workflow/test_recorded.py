@@ -57,9 +57,9 @@ CODES = {"HT": 1, "CT": 2, "HR": 3, "CR": 4}
 AGGREGATES = {"dataset": 1, "train_rf_hhi": 6, "train_alt_hhi": 2,
               "forward_hhi_01_03": 1, "compare": 1, "summarize_hhi": 1,
               "figures_chapter2": 1, "all": 1,
-              # Chapter 2 robustness: K = 2 repeated splits (one job fits a split's 6 sets),
-              # 25/50 Hz
-              "train_split_hhi": 2, "repeated_splits_hhi": 1, "figures_robustness_hhi": 1,
+              # Chapter 2 robustness: K = 2 repeated splits (one job fits a split's 6 sets;
+              # the draw T02 is the default split: the classification forests), 25/50 Hz
+              "train_split_hhi": 1, "repeated_splits_hhi": 1, "figures_robustness_hhi": 1,
               "dataset_rate_hhi": 1, "train_rate_hhi": 1, "rate_sensitivity_hhi": 1,
               "label_ablation_hhi": 1}
 

@@ -248,8 +248,10 @@ rule summarize_hhi:
 
 # ---------------------------------------------------------------- Chapter 2 robustness
 # Beyond the paper (docs/chapter2_reading.md, "Robustness"): K repeated trial splits (one job per
-# split fits its six feature sets: one start-up and one read of the dataset), WPB at several training rates, and (twin only) the same forests on
-# the ground-truth labels. The default split, rate and labels of the paper table are unchanged.
+# split fits its six feature sets: one start-up and one read of the dataset; a draw that repeats
+# the default split reads the classification table's forests, SPLIT_DIRS), WPB at several
+# training rates, and (twin only) the same forests on the ground-truth labels. The default
+# split, rate and labels of the paper table are unchanged.
 
 
 rule train_split_hhi:
@@ -289,7 +291,7 @@ rule train_split_hhi:
 rule repeated_splits_hhi:
     input:
         runs=[
-            f"results/hhi/splits/{k}/{s}_rf/{n}"
+            f"{SPLIT_DIRS[k, s]}/{n}"
             for k, s in SPLIT_RUNS
             for n in ("metrics.json", "predictions.parquet")
         ],
@@ -314,7 +316,7 @@ rule repeated_splits_hhi:
         cfg=stage_params("classification", "hhi.repeated_splits"),
         splits=" ".join(k for k, _ in SPLIT_RUNS),
         sets=" ".join(s for _, s in SPLIT_RUNS),
-        dirs=" ".join(f"results/hhi/splits/{k}/{s}_rf" for k, s in SPLIT_RUNS),
+        dirs=" ".join(SPLIT_DIRS[k, s] for k, s in SPLIT_RUNS),
         test=" ".join(",".join(HHI_SPLITS[k]) for k, _ in SPLIT_RUNS),
         alpha=stage_params.value("statistics.alpha"),
         out=lambda w, output: out_dir(output),

@@ -153,6 +153,7 @@ COMPARE_RUNS = PLAN.compare_runs
 COMPARE_PAIRS = PLAN.compare_pairs
 HHI_SPLITS = PLAN.hhi_splits
 SPLIT_RUNS = PLAN.split_runs
+SPLIT_DIRS = PLAN.split_dirs
 RATE_RUNS = PLAN.rate_runs
 HHI_RATE_KEY = PLAN.hhi_rate_key
 ABLATION_SETS = PLAN.ablation_sets

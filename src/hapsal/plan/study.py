@@ -75,6 +75,22 @@ def hhi_splits(scenario: dict[str, str], repeated: dict) -> dict[str, list[str]]
     return {f"{i + 1:03d}": list(t) for i, t in enumerate(tests)}
 
 
+def split_dirs(splits: dict[str, list[str]], feature_sets: list[str],
+               default_test_trials) -> dict[tuple[str, str], str]:
+    """(split id, feature set) -> run folder of the repeated trial splits.
+
+    A split whose test trials are the default split's (``classification.hhi.test_trials``
+    given as a list) is the classification table's own forest (same rows, same features,
+    same seed), not fitted twice: its folder is ``results/hhi/classification/<set>_rf``.
+    An integer ``test_trials`` (every k-th trial of the *dataset's* ids) is never mapped:
+    the dataset, not the plan, decides which trials that is."""
+    default = (sorted(str(t) for t in default_test_trials)
+               if isinstance(default_test_trials, list | tuple) else None)
+    return {(k, s): (f"results/hhi/classification/{s}_rf" if sorted(test) == default
+                     else f"results/hhi/splits/{k}/{s}_rf")
+            for k, test in splits.items() for s in feature_sets}
+
+
 def rate_runs(rates: list[float], default_key: str) -> dict[str, str]:
     """Rate key -> run folder of the rate-sensitivity table; the default rate is the WPB
     forest of the classification table itself (not trained twice)."""
@@ -99,6 +115,7 @@ class Plan:
     forward_runs: dict[int, str]
     forward_chunks: list[list[int]]
     hhi_splits: dict[str, list[str]]
+    split_dirs: dict[tuple[str, str], str]
     rate_runs: dict[str, str]
     ablation_sets: list[str]
     hri_train_plan: list[tuple[str, str]]
@@ -312,6 +329,7 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
     twin_hri = config["twin_hri"]
     # the plans of the pHRI twin from the config mapping (the parse loads no typed model)
     tr, va = twin_hri["training"], twin_hri["validation"]
+    splits = hhi_splits(scenario, cls_hhi["repeated_splits"])
     return Plan(
         # stages and validation.extra_conditions are optional without a schema default
         sheet=sheet, sheet_path=str(config["subjects"]), stages=config.get("stages", {}),
@@ -321,7 +339,8 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
         forward_n=list(range(1, cls_hhi["forward_max"] + 1)),
         forward_runs=forward_runs(cls_hhi["forward_max"], n_wpb),
         forward_chunks=forward_chunks(cls_hhi["forward_max"], cls_hhi["forward_chunk"], n_wpb),
-        hhi_splits=hhi_splits(scenario, cls_hhi["repeated_splits"]),
+        hhi_splits=splits,
+        split_dirs=split_dirs(splits, list(FEATURE_SET_NAMES), cls_hhi["test_trials"]),
         rate_runs=rate_runs(cls_hhi["rate_sensitivity_hz"], default_key),
         ablation_sets=list(cls_hhi["label_ablation_feature_sets"]) if simulated else [],
         hri_train_plan=training_order(tr["scenarios"], tr["repetitions"], tr["order_seed"],
