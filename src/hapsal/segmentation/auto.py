@@ -664,7 +664,9 @@ def match_sequence(
 #: kind to the pose where it ends (CT -> HT, CR -> HR) and, when the subject then pushes on
 #: toward its own goal, by a renewed conflict of the same kind; the harmonious motion must be
 #: a considerable movement (pose range above the conflict excursion limits: the hold gave
-#: way), not the spring-back of a conflict's deflection. ``displaced``: after a hold gave way
+#: way), not the spring-back of a conflict's deflection. Each slot is optional on its own, so
+#: a renewed X may directly follow X: one conflict that collapsed and rose again before the
+#: object moved (two candidate episodes). ``displaced``: after a hold gave way
 #: the object is where neither partner planned it, so a translation of the table that comes
 #: after a table conflict may begin as a conflicting translation (the partners'
 #: translations point differently) before the harmonious one.
