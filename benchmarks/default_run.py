@@ -1,12 +1,13 @@
-"""The default run's cost in calibration forests, in one command (issue 23, points 1 and 4).
+"""The default run's cost in calibration forests, in one command (issue 23, points 1, 4, 6).
 
 Clones the repository's committed ``HEAD`` into a fresh folder, times
 ``snakemake --cores 2`` there as one child process tree (wall clock, and user + sys CPU
 seconds of every process of the tree from ``os.wait4``, via :func:`workflow_bench.run_timed`),
 and runs the host-speed calibration (``calibrate.py``) right before and right after, so
-the ratio is taken against the host as it was during the run. The budget of the default
-run is stated in these units (docs/speed.md): its CPU seconds divided by the calibration
-forest.
+the ratio is taken against the host as it was during the run. The no-op ``snakemake -n``
+on the finished run (best of 3) is timed between the run and the second calibration. The
+budget of the default run is stated in these units (docs/speed.md): its CPU seconds
+divided by the calibration forest.
 
     python benchmarks/default_run.py                          # prints; writes nothing else
     python benchmarks/default_run.py --json benchmarks/default_run.json
@@ -39,10 +40,12 @@ if str(ROOT / "benchmarks") not in sys.path:
     sys.path.insert(0, str(ROOT / "benchmarks"))
 import calibrate as calib_mod  # noqa: E402
 from bench_stages import read_job_resources  # noqa: E402
-from workflow_bench import run_timed  # noqa: E402
+from workflow_bench import best_run, run_timed  # noqa: E402
 
 #: The budget of issue 23, point 4: CPU seconds of the default run / calibration forest.
 BUDGET_FORESTS = 55.0
+#: Issue 23, point 6: a no-op ``snakemake -n`` on the finished run, best of 3 (wall s).
+NOOP_TARGET_S = 3.0
 
 
 def clone_head(dest: Path, source: Path = ROOT) -> str:
@@ -75,13 +78,16 @@ def manifest_sha256(run_dir: Path) -> str | None:
 
 
 def summarise(run: dict[str, Any], before: dict[str, Any], after: dict[str, Any],
-              jobs: Any, fits: dict[str, Any]) -> dict[str, Any]:
+              jobs: Any, fits: dict[str, Any],
+              noop: dict[str, Any] | None = None) -> dict[str, Any]:
     """Ratios and the per-rule table of one timed run (pure; no file access).
 
     ``run``: :func:`workflow_bench.run_timed` of the run; ``before``/``after``: the
     calibrations around it; ``jobs``: :func:`bench_stages.read_job_resources` of its logs;
-    ``fits``: :func:`fit_cpu_seconds`. The ratio is against the mean of the two
-    calibration forests, with the range over either.
+    ``fits``: :func:`fit_cpu_seconds`; ``noop``: :func:`workflow_bench.best_run` of
+    ``snakemake -n`` on the finished run (between the run and the second calibration).
+    The ratio is against the mean of the two calibration forests, with the range over
+    either.
     """
     forest = (before["forest_cpu_s"] + after["forest_cpu_s"]) / 2
     per_rule = (jobs.groupby("rule")["exact_cpu_s"].agg(["size", "sum"])
@@ -110,6 +116,10 @@ def summarise(run: dict[str, Any], before: dict[str, Any], after: dict[str, Any]
                            else {}),
         "loadavg_before": before["loadavg"],
         "loadavg_after": after["loadavg"],
+        **({"noop_wall_s_best": noop["s"], "noop_wall_s_all": noop["all_s"],
+            "noop_cpu_s_best": noop["best_cpu"], "noop_in_forests": noop["best_cpu"] / forest,
+            "noop_target_s": NOOP_TARGET_S, "noop_within_target": noop["s"] <= NOOP_TARGET_S}
+           if noop is not None else {}),
     }
 
 
@@ -129,6 +139,12 @@ def print_summary(res: dict[str, Any]) -> None:
           f"{res['fit_in_forests']:.1f} x the calibration forest")
     for rule, row in list(res["per_rule_cpu_s"].items())[:12]:
         print(f"  {rule:32s} {row['jobs']:4d} jobs {row['cpu_s']:8.1f} CPU-s")
+    if "noop_wall_s_best" in res:
+        print(f"no-op snakemake -n, best of {len(res['noop_wall_s_all'])}: "
+              f"{res['noop_wall_s_best']:.2f} s wall, {res['noop_cpu_s_best']:.2f} CPU-s = "
+              f"{res['noop_in_forests']:.2f} x the calibration forest; target "
+              f"{res['noop_target_s']:.0f} s: "
+              f"{'within' if res['noop_within_target'] else 'OVER'}")
     print(f"MANIFEST.tsv sha256 {res['manifest_sha256']}")
 
 
@@ -152,10 +168,12 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
                "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
         run = run_timed([sys.executable, "-m", "snakemake", "--cores", str(args.cores)],
                         cwd=run_dir, env=env)
+        noop = best_run([sys.executable, "-m", "snakemake", "-n", "--cores",
+                         str(args.cores), "-q"], cwd=run_dir, repeat=3, env=env)
         after = calib_mod.calibrate(args.repeat)
         res = {"commit": commit,
                **summarise(run, before, after, read_job_resources(run_dir / "results/logs"),
-                          fit_cpu_seconds(run_dir / "results/logs")),
+                          fit_cpu_seconds(run_dir / "results/logs"), noop),
                "manifest_sha256": manifest_sha256(run_dir), "cores": args.cores}
     finally:
         if not args.keep:

@@ -43,3 +43,20 @@ def test_summary_gives_cpu_in_calibration_forests_and_what_snakemake_spent():
     cheap = default_run.summarise({**run, "cpu_time": 540.0}, before, after, jobs,
                                   {"fits": 0, "fit_cpu_s": 0.0})
     assert cheap["within_budget"] is True                  # 54 <= 55
+
+
+def test_summary_gives_the_noop_against_its_three_second_target_in_forests():
+    run = {"s": 500.0, "cpu_time": 800.0, "max_rss": 1300.0}
+    before = {"forest_cpu_s": 9.0, "loadavg": None}
+    after = {"forest_cpu_s": 11.0, "loadavg": None}
+    jobs = pd.DataFrame(columns=["rule", "job", "exact_cpu_s", "start_up_cpu_s"])
+    noop = {"s": 3.5, "all_s": [4.0, 3.5, 3.8], "best_cpu": 2.5}
+    res = default_run.summarise(run, before, after, jobs, {"fits": 0, "fit_cpu_s": 0.0}, noop)
+    assert res["noop_wall_s_best"] == 3.5 and res["noop_wall_s_all"] == [4.0, 3.5, 3.8]
+    assert res["noop_in_forests"] == 0.25                  # 2.5 CPU-s / mean(9, 11)
+    assert res["noop_within_target"] is False              # 3.5 s > 3 s
+    fast = default_run.summarise(run, before, after, jobs, {"fits": 0, "fit_cpu_s": 0.0},
+                                 {**noop, "s": 2.9})
+    assert fast["noop_within_target"] is True
+    assert "noop_wall_s_best" not in default_run.summarise(run, before, after, jobs,
+                                                           {"fits": 0, "fit_cpu_s": 0.0})
