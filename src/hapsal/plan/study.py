@@ -115,7 +115,7 @@ class Plan:
     forward_runs: dict[int, str]
     forward_chunks: list[list[int]]
     hhi_splits: dict[str, list[str]]
-    split_dirs: dict[tuple[str, str], str]
+    hhi_test_trials: list[str] | int  # classification.hhi.test_trials (the default split)
     rate_runs: dict[str, str]
     ablation_sets: list[str]
     hri_train_plan: list[tuple[str, str]]
@@ -243,6 +243,10 @@ class Plan:
     def split_runs(self) -> list[tuple[str, str]]:
         return [(k, s) for k in self.hhi_splits for s in self.feature_sets]
 
+    @cached_property
+    def split_dirs(self) -> dict[tuple[str, str], str]:
+        return split_dirs(self.hhi_splits, self.feature_sets, self.hhi_test_trials)
+
     @property
     def ablation_dirs(self) -> list[str]:
         return [d for s in self.ablation_sets
@@ -329,7 +333,6 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
     twin_hri = config["twin_hri"]
     # the plans of the pHRI twin from the config mapping (the parse loads no typed model)
     tr, va = twin_hri["training"], twin_hri["validation"]
-    splits = hhi_splits(scenario, cls_hhi["repeated_splits"])
     return Plan(
         # stages and validation.extra_conditions are optional without a schema default
         sheet=sheet, sheet_path=str(config["subjects"]), stages=config.get("stages", {}),
@@ -339,8 +342,8 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
         forward_n=list(range(1, cls_hhi["forward_max"] + 1)),
         forward_runs=forward_runs(cls_hhi["forward_max"], n_wpb),
         forward_chunks=forward_chunks(cls_hhi["forward_max"], cls_hhi["forward_chunk"], n_wpb),
-        hhi_splits=splits,
-        split_dirs=split_dirs(splits, list(FEATURE_SET_NAMES), cls_hhi["test_trials"]),
+        hhi_splits=hhi_splits(scenario, cls_hhi["repeated_splits"]),
+        hhi_test_trials=cls_hhi["test_trials"],
         rate_runs=rate_runs(cls_hhi["rate_sensitivity_hz"], default_key),
         ablation_sets=list(cls_hhi["label_ablation_feature_sets"]) if simulated else [],
         hri_train_plan=training_order(tr["scenarios"], tr["repetitions"], tr["order_seed"],
