@@ -5,12 +5,16 @@ variants, without a Snakemake run (docs/segmentation_pHHI.md, "Measured").
     python benchmarks/segmentation_harness.py simulate 001 S01,S02,S03,S04 [scratch]
     python benchmarks/segmentation_harness.py agree default[,001,...] ['{"key": value}'] [scratch]
     python benchmarks/segmentation_harness.py agree default '{}' [scratch] --by-sequence
+    python benchmarks/segmentation_harness.py stalls default[,001,...] [scratch]
 
 ``simulate`` runs the pHHI twin once per dyad (seed 1000 + subject number, as in
 config/subjects.tsv; variant = a row of the shipped twin_sensitivity design) and stores
 the torque tables and ground truth in ``scratch`` (default /tmp/hapsal_seg); ``agree``
 segments every stored trial with config/sections/segmentation.yaml (optionally overriding
-``segmentation.hhi`` keys with a JSON object) and prints the pooled agreement.
+``segmentation.hhi`` keys with a JSON object) and prints the pooled agreement; ``stalls``
+lists the stored trials that ran into the twin's duration cap or in which both partners
+followed at once (nobody holding the pose; CHANGELOG, a weakened hold that gave in to a
+returning object).
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ from hapsal.segmentation.auto import expected_sequence, segment_trial
 from hapsal.torque.summation import torque_table
 from hapsal.twin import hhi
 from hapsal.twin import variants as sens
+from hapsal.twin.hhi.loop import run_compiled
+from hapsal.twin.hhi.simulate import finish_trial, prepare
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,10 +52,19 @@ def simulate(which: str, subjects: list[str], scratch: Path) -> None:
     out = scratch / which
     out.mkdir(parents=True, exist_ok=True)
     for s in subjects:
-        sims = hhi.simulate_subject(cfg, s, 1000 + int(s[1:]), trials)
-        recs = [{"scenario": x.meta["scenario"], "truth": x.truth,
-                 "table": torque_table(x.data, x.meta["sensors"], PARTNERS["hhi"])}
-                for x in sims]
+        seed = 1000 + int(s[1:])
+        dyad = hhi.draw_dyad(cfg, seed)  # as hhi.simulate_subject, keeping the intention log
+        recs = []
+        for k, (tid, scen) in enumerate(trials):
+            setup = prepare(cfg, dyad, scen, hhi.trial_seed(seed, k))
+            res = run_compiled(setup)
+            x = finish_trial(setup, res, scen, tid, s, hhi.trial_seed(seed, k))
+            I = res.intents
+            both = (I[:, 1] == hhi._K_FOLLOW) & (I[:, 6] == hhi._K_FOLLOW)
+            recs.append({"scenario": scen, "truth": x.truth,
+                         "table": torque_table(x.data, x.meta["sensors"], PARTNERS["hhi"]),
+                         "ended": res.ended, "duration_s": res.n_out / setup.fs,
+                         "both_follow_s": float(both.sum()) * setup.dec / setup.fs})
         with open(out / f"{s}.pkl", "wb") as fh:
             pickle.dump(recs, fh)
 
@@ -79,11 +94,31 @@ def agree(which: str, override: dict, scratch: Path, by_sequence: bool = False) 
                   + "  ".join(f"{c} recall {tb.loc[c, 'recall']:.2f}" for c in tb.index))
 
 
+def stalls(which: str, scratch: Path) -> None:
+    """Stored trials that hit the duration cap or had both partners following at once."""
+    n = capped = 0
+    for f in sorted((scratch / which).glob("*.pkl")):
+        with open(f, "rb") as fh:
+            for k, r in enumerate(pickle.load(fh)):
+                n += 1
+                if "ended" not in r:
+                    raise SystemExit(f"{f}: stored by an older harness; run simulate again")
+                capped += r["ended"] == "cap"
+                if r["ended"] == "cap" or r["both_follow_s"] > 0:
+                    print(f"{which} {f.stem} T{k + 1:02d} {r['scenario']}: ended {r['ended']} "
+                          f"after {r['duration_s']:.1f} s, both following "
+                          f"{r['both_follow_s']:.2f} s")
+    print(f"{which}: {n} trials, {capped} ran into the duration cap")
+
+
 if __name__ == "__main__":
     cmd, which = sys.argv[1], sys.argv[2]
     if cmd == "simulate":
         simulate(which, sys.argv[3].split(","),
                  Path(sys.argv[4] if len(sys.argv) > 4 else "/tmp/hapsal_seg"))
+    elif cmd == "stalls":
+        for w in which.split(","):
+            stalls(w, Path(sys.argv[3] if len(sys.argv) > 3 else "/tmp/hapsal_seg"))
     else:
         by_sequence = "--by-sequence" in sys.argv
         argv = [a for a in sys.argv if a != "--by-sequence"]

@@ -404,8 +404,8 @@ class _Agent:
             if self.t_weak is not None:  # hold_weakens: impedance gain decays ...
                 self.kf = self.kfr = math.exp(-(t - self.t_weak) / self.decay_tau)
                 if self.kf <= self.follow_k:  # ... until as compliant as a follower:
-                    if not obs[4]:  # the partner still drags the object: give in, follow
-                        self._yield(t, obs)
+                    if not obs[4] and self._dragged_away(obs):  # the partner still
+                        self._yield(t, obs)  # pushes: give in, follow
                         return
                     # the partner has stopped pushing: hold firmly where the object is
                     self.ref = [obs[0], obs[1], obs[2], obs[3]]
@@ -468,6 +468,14 @@ class _Agent:
                 self._plan_next(t, obs)
                 self.t_mark = t  # reaction already included in t_go
         # "done": keep the gentle hold at the last reference
+
+    def _dragged_away(self, obs: tuple) -> bool:
+        # the object's offset from the hold (horizontal and yaw, in units of the stillness
+        # thresholds) grows: the partner still pushes against the weakened hold
+        dy, dz = obs[1] - self.ref[1], obs[2] - self.ref[2]
+        dpsi = obs[3] - self.ref[3]
+        return ((dy * obs[8] + dz * obs[9]) / (self.vq * self.vq)
+                + dpsi * obs[10] / (self.wq * self.wq)) > 0.0
 
     def _yield(self, t: float, obs: tuple) -> None:
         """Section 2.1.4: stop the resisted motion (reference := current pose) and follow."""

@@ -300,6 +300,26 @@ def test_weakening_hold_ends_with_experimenter_displaced(cfg, dyad):
     assert np.abs(st.data["pos_y"].to_numpy()).max() < 0.05
 
 
+@pytest.mark.parametrize("yield_time_s", [0.6, 1.0])
+def test_a_weakening_hold_does_not_give_in_once_the_subject_has_yielded(cfg, dyad,
+                                                                        yield_time_s):
+    """The subject twists (R_x+) against E's hold, whose decay (1 s) outlasts the subject's
+    yield time: the subject yields first, the object turns back toward E's hold, and E,
+    feeling no push, holds firmly. Before the fix E gave in to that return movement, both
+    partners followed, nobody held the pose, and the trial ran into the 60-s cap (variant
+    003 of the shipped twin_sensitivity design, dyad S12, Sc2: a 45-s stalemate)."""
+    c = with_scenario(cfg, ["U", "-", "D"], ["U", "R_x+", "D"], mode="hold_weakens")
+    c = edited(c, lambda d: d["conflict"].update(hold_decay_time_s=1.0))
+    dy = copy.deepcopy(dyad)
+    dy["subject"]["yield_time_s"] = yield_time_s
+    tr = hhi.simulate_trial(c, dy, "Test", "t", "s", 4)
+    tw = tr.meta["twin"]
+    assert tw["ended"] == "script" and tw["duration_s"] < 20.0
+    assert (tw["subject_yields"], tw["experimenter_gives_in"]) == (1, 0)
+    # E held firmly: the object ends near E's hold yaw, not at the subject's quarter turn
+    assert abs(tr.data["rot_x"].iloc[-1]) < 0.35
+
+
 def test_same_seed_same_parquet_bytes(cfg, dyad, tmp_path):
     from hapsal.io.atomic import write_parquet
 

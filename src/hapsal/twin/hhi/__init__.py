@@ -30,7 +30,9 @@ intentions through the dynamics:
   by the same fraction toward the pose where the partner held the object; both end at an
   intermediate pose (a second sustained resistance makes the subject yield);
 * ``hold_weakens``: the holder's impedance gain decays after it feels a sustained push;
-  once it is as compliant as a follower it gives in and follows, ending displaced.
+  once it is as compliant as a follower it gives in and follows, ending displaced, if the
+  partner still pushes (the object's offset from the hold grows); otherwise it holds
+  firmly where the object is.
 
 Against the experimenter's own scripted motions the subject always yields (E is the task
 supervisor, Section 2.1.3). Each dyad also carries an internal (squeeze > 0 / stretch < 0)

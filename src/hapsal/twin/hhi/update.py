@@ -176,6 +176,20 @@ def _run(P, S, ti, tf, rts, speeds, t: float, dt: float, obs) -> None:
 
 
 @njit(cache=True)
+def _dragged_away(P, S, obs) -> bool:
+    """A weakened holder feels its partner still push: the object's offset from the hold
+    reference grows (the time derivative of the squared offset, horizontal and yaw, each in
+    units of the partners' stillness thresholds, is positive). An object that moves back
+    toward the hold (the holder's own spring, once the partner has yielded) or only sinks
+    is no push; giving in to it left both partners following, nobody holding the pose, and
+    the object sank to the table (CHANGELOG, Fixed)."""
+    dy, dz = obs[1] - S[S_REF + 1], obs[2] - S[S_REF + 2]
+    dpsi = obs[3] - S[S_REF + 3]
+    vq, wq = P[P_VQ], P[P_WQ]
+    return (dy * obs[8] + dz * obs[9]) / (vq * vq) + dpsi * obs[10] / (wq * wq) > 0.0
+
+
+@njit(cache=True)
 def _hold(P, S, ti, tf, rts, speeds, targets, t: float, dt: float, obs) -> None:
     """Hold until the partner's attempt has faded (quiet for a dwell); if the partner never
     pushed, at least for min_hold so that it gets the chance to."""
@@ -188,8 +202,8 @@ def _hold(P, S, ti, tf, rts, speeds, targets, t: float, dt: float, obs) -> None:
     if S[S_TW] != 0.0:  # hold_weakens: impedance gain decays ...
         S[S_KF] = S[S_KFR] = math.exp(-(t - S[S_TWEAK]) / P[P_DECAY])
         if S[S_KF] <= P[P_FOLK]:  # ... until as compliant as a follower:
-            if obs[4] == 0.0:  # the partner still drags the object: give in, follow
-                yield_(P, S, t, obs)
+            if obs[4] == 0.0 and _dragged_away(P, S, obs):  # the partner still pushes:
+                yield_(P, S, t, obs)  # give in, follow
                 return
             # the partner has stopped pushing: hold firmly where the object is
             _set4(S, S_REF, obs[0], obs[1], obs[2], obs[3])
