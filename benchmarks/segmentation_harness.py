@@ -6,6 +6,7 @@ variants, without a Snakemake run (docs/segmentation_pHHI.md, "Measured").
     python benchmarks/segmentation_harness.py agree default[,001,...] ['{"key": value}'] [scratch]
     python benchmarks/segmentation_harness.py agree default '{}' [scratch] --by-sequence
     python benchmarks/segmentation_harness.py stalls default[,001,...] [scratch]
+    python benchmarks/segmentation_harness.py confusion default ['{"key": value}'] [scratch]
 
 ``simulate`` runs the pHHI twin once per dyad (seed 1000 + subject number, as in
 config/subjects.tsv; variant = a row of the shipped twin_sensitivity design) and stores
@@ -14,7 +15,10 @@ segments every stored trial with config/sections/segmentation.yaml (optionally o
 ``segmentation.hhi`` keys with a JSON object) and prints the pooled agreement; ``stalls``
 lists the stored trials that ran into the twin's duration cap or in which both partners
 followed at once (nobody holding the pose; CHANGELOG, a weakened hold that gave in to a
-returning object).
+returning object); ``confusion`` says what the segmentation made of the truth-CT samples
+(share per automatic label, and the share of those whose lateral differential force
+|F_S_y - F_E_y| / 2 exceeds the grasp-axis one: docs/segmentation_pHHI.md, "Why grasp
+stays the default").
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import pickle
 import sys
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from hapsal.config_models import typed
@@ -111,11 +116,50 @@ def stalls(which: str, scratch: Path) -> None:
     print(f"{which}: {n} trials, {capped} ran into the duration cap")
 
 
+def _frame_labels(time, segments) -> np.ndarray:
+    lab = np.full(time.size, "pause", dtype=object)
+    for r in segments.itertuples():
+        lab[(time >= r.t_start) & (time < r.t_end)] = r.behaviour
+    return lab
+
+
+def confusion(which: str, override: dict, scratch: Path) -> None:
+    """Truth-CT samples by automatic label, with the share of lateral-dominant ones."""
+    cfg = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
+        "segmentation"]
+    cfg["hhi"].update(override)
+    cfg = typed("segmentation", cfg, "config/sections/segmentation.yaml")
+    count: dict[str, list[int]] = {}
+    for f in sorted((scratch / which).glob("*.pkl")):
+        with open(f, "rb") as fh:
+            for r in pickle.load(fh):
+                t = r["table"]
+                time = t["time"].to_numpy()
+                seg = segment_trial(t, expected_sequence("hhi", r["scenario"]), cfg, "hhi")
+                truth, auto = _frame_labels(time, r["truth"]), _frame_labels(time, seg)
+                lateral = (np.abs(t["F_S_y"] - t["F_E_y"]).to_numpy()
+                           > np.abs(t["F_S_z"] - t["F_E_z"]).to_numpy())
+                ct = truth == "CT"
+                for lab in np.unique(auto[ct]):
+                    m = ct & (auto == lab)
+                    c = count.setdefault(str(lab), [0, 0])
+                    c[0] += int(m.sum())
+                    c[1] += int((m & lateral).sum())
+    n = sum(c[0] for c in count.values())
+    for lab, (c, lat) in sorted(count.items()):
+        print(f"{which} truth CT -> {lab:5s} {c / n:.3f} of truth CT; lateral-dominant "
+              f"{lat / max(c, 1):.2f} of these")
+
+
 if __name__ == "__main__":
     cmd, which = sys.argv[1], sys.argv[2]
     if cmd == "simulate":
         simulate(which, sys.argv[3].split(","),
                  Path(sys.argv[4] if len(sys.argv) > 4 else "/tmp/hapsal_seg"))
+    elif cmd == "confusion":
+        over = json.loads(sys.argv[3]) if len(sys.argv) > 3 else {}
+        for w in which.split(","):
+            confusion(w, over, Path(sys.argv[4] if len(sys.argv) > 4 else "/tmp/hapsal_seg"))
     elif cmd == "stalls":
         for w in which.split(","):
             stalls(w, Path(sys.argv[3] if len(sys.argv) > 3 else "/tmp/hapsal_seg"))

@@ -187,6 +187,9 @@ def test_a_hold_that_gave_way_under_a_conflict_keeps_the_previous_held_state():
 # z = -0.2 m, so the handle forces form a couple C = tau_c_E_x + tau_c_S_x = -0.4 f about x
 # and S's wrist alone keeps the object from turning (tau_m_S_x = +0.4 f): the differential
 # torque (tau_S_x - tau_E_x) / 2 = 0.2 f although nobody twists against anybody.
+# The same pattern is the paper's own CR (Section 2.2, Sc4: forces along y "in opposite
+# directions, creating torques in the same direction", the rotation prevented by the
+# handles' measured torques tau^m): grasp labels it as the paper does.
 HORIZONTAL = seg_hhi(conflict_axes="horizontal")
 
 
