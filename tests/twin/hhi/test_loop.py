@@ -3,12 +3,13 @@
 
 from __future__ import annotations
 
+import copy
 import io
 
 import numpy as np
 import pytest
 import twin_hhi_reference as reference
-from twin_data import edited, with_mode
+from twin_data import edited, with_mode, with_scenario
 
 from hapsal.twin import hhi
 from hapsal.twin.hhi import loop
@@ -81,5 +82,21 @@ def test_compiled_loop_reproduces_the_reference_with_substeps_and_at_the_duratio
     comp = loop.run_compiled(loop.prepare(c, dyad, "Sc2", 9))
     L, intents, n_out, ended, _, _ = reference.run_reference(loop.prepare(c, dyad, "Sc2", 9))
     assert (comp.n_out, comp.ended) == (n_out, ended) == (12001, "cap")
+    assert comp.log.tobytes() == L.tobytes()
+    np.testing.assert_array_equal(comp.intents, intents)
+
+
+def test_compiled_loop_reproduces_the_reference_when_a_weakened_hold_holds_firm_again(cfg):
+    """The subject yields before E's decaying hold reaches follower compliance (decay 1 s,
+    yield 0.6 s): both loops keep E holding (no give-in) and agree bit for bit."""
+    c = with_scenario(cfg, ["U", "-", "D"], ["U", "R_x+", "D"], mode="hold_weakens")
+    c = edited(c, lambda d: d["conflict"].update(hold_decay_time_s=1.0))
+    dyad = copy.deepcopy(hhi.draw_dyad(c, 11))
+    dyad["subject"]["yield_time_s"] = 0.6
+    comp = loop.run_compiled(loop.prepare(c, dyad, "Test", 4))
+    L, intents, n_out, ended, y_s, y_e = reference.run_reference(
+        loop.prepare(c, dyad, "Test", 4))
+    assert (comp.n_out, comp.ended) == (n_out, ended) and ended == "script"
+    assert (comp.subject_yields, comp.experimenter_gives_in) == (y_s, y_e) == (1, 0)
     assert comp.log.tobytes() == L.tobytes()
     np.testing.assert_array_equal(comp.intents, intents)
