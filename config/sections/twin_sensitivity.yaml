@@ -51,7 +51,9 @@ twin_sensitivity:
     # 0.25-0.75 around the symmetric half-way (twin_hhi.yaml conflict).
     conflict.compromise_fraction: [0.25, 0.75]
     # Weakening hold: decay time of the holder's impedance (s): assumed 0.2-1.5 s, from faster
-    # than any yield to about the subjects' yield time (twin_hhi.yaml conflict).
+    # than any yield to about the subjects' yield time (twin_hhi.yaml conflict). It overlaps
+    # the yield-time range above, so in some variants the subject yields before the hold
+    # has decayed; the hold then holds firm again (docs/twin_phhi.md, hold weakens).
     conflict.hold_decay_time_s: [0.2, 1.5]
     # Between-dyad coefficients of variation of self-chosen amplitude and of speed:
     # amplitude assumed 0-20% (Gordon, Ghilardi & Ghez 1994: extent errors grow with
