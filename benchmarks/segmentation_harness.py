@@ -34,7 +34,7 @@ import yaml
 from hapsal.config_models import typed
 from hapsal.io.schema import PARTNERS
 from hapsal.segmentation.agreement import agreement, agreement_table
-from hapsal.segmentation.auto import expected_sequence, segment_trial
+from hapsal.segmentation.auto import expected_sequence, label_samples, segment_trial
 from hapsal.torque.summation import torque_table
 from hapsal.twin import hhi
 from hapsal.twin import variants as sens
@@ -42,6 +42,15 @@ from hapsal.twin.hhi.loop import run_compiled
 from hapsal.twin.hhi.simulate import finish_trial, prepare
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _segmentation_config(override: dict):
+    """The shipped ``segmentation`` section with ``segmentation.hhi`` keys overridden, typed
+    as a stage takes it."""
+    cfg = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
+        "segmentation"]
+    cfg["hhi"].update(override)
+    return typed("segmentation", cfg, "config/sections/segmentation.yaml")
 
 
 def simulate(which: str, subjects: list[str], scratch: Path) -> None:
@@ -77,10 +86,7 @@ def simulate(which: str, subjects: list[str], scratch: Path) -> None:
 def agree(which: str, override: dict, scratch: Path, by_sequence: bool = False) -> None:
     """Pooled agreement of every stored trial; ``by_sequence``: also pooled per matched
     sequence (Table 2.1's order or a documented alternative), to see where misses sit."""
-    cfg = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
-        "segmentation"]
-    cfg["hhi"].update(override)
-    cfg = typed("segmentation", cfg, "config/sections/segmentation.yaml")  # as a stage takes it
+    cfg = _segmentation_config(override)
     res, seqs = [], {}
     for f in sorted((scratch / which).glob("*.pkl")):
         with open(f, "rb") as fh:
@@ -116,19 +122,9 @@ def stalls(which: str, scratch: Path) -> None:
     print(f"{which}: {n} trials, {capped} ran into the duration cap")
 
 
-def _frame_labels(time, segments) -> np.ndarray:
-    lab = np.full(time.size, "pause", dtype=object)
-    for r in segments.itertuples():
-        lab[(time >= r.t_start) & (time < r.t_end)] = r.behaviour
-    return lab
-
-
 def confusion(which: str, override: dict, scratch: Path) -> None:
     """Truth-CT samples by automatic label, with the share of lateral-dominant ones."""
-    cfg = yaml.safe_load((ROOT / "config/sections/segmentation.yaml").read_text())[
-        "segmentation"]
-    cfg["hhi"].update(override)
-    cfg = typed("segmentation", cfg, "config/sections/segmentation.yaml")
+    cfg = _segmentation_config(override)
     count: dict[str, list[int]] = {}
     for f in sorted((scratch / which).glob("*.pkl")):
         with open(f, "rb") as fh:
@@ -136,7 +132,7 @@ def confusion(which: str, override: dict, scratch: Path) -> None:
                 t = r["table"]
                 time = t["time"].to_numpy()
                 seg = segment_trial(t, expected_sequence("hhi", r["scenario"]), cfg, "hhi")
-                truth, auto = _frame_labels(time, r["truth"]), _frame_labels(time, seg)
+                truth, auto = label_samples(time, r["truth"]), label_samples(time, seg)
                 lateral = (np.abs(t["F_S_y"] - t["F_E_y"]).to_numpy()
                            > np.abs(t["F_S_z"] - t["F_E_z"]).to_numpy())
                 ct = truth == "CT"
@@ -147,7 +143,7 @@ def confusion(which: str, override: dict, scratch: Path) -> None:
                     c[1] += int((m & lateral).sum())
     n = sum(c[0] for c in count.values())
     for lab, (c, lat) in sorted(count.items()):
-        print(f"{which} truth CT -> {lab:5s} {c / n:.3f} of truth CT; lateral-dominant "
+        print(f"{which} truth CT -> {lab or 'pause':5s} {c / n:.3f} of truth CT; lateral-dominant "
               f"{lat / max(c, 1):.2f} of these")
 
 
