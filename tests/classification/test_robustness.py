@@ -71,6 +71,46 @@ def test_variants_table_without_kappa_has_no_kappa_column() -> None:
                                  "holds:plane > space | all pairs"]
 
 
+def _sidecar(subject: str, trial: str, ended: str, duration_s: float = 20.0) -> dict:
+    # the fields hapsal.twin.hhi.simulate.finish_trial writes (a subset)
+    return {"subject": subject, "trial": trial, "scenario": "Sc2",
+            "twin": {"ended": ended, "duration_s": duration_s, "conflict_mode": "compromise"}}
+
+
+def test_twin_trial_endings_lists_each_trial_sorted_and_counts_the_capped_ones() -> None:
+    sidecars = {"S02/T01.json": _sidecar("S02", "T01", "cap", 60.0),
+                "S01/T02.json": _sidecar("S01", "T02", "script", 24.5),
+                "S01/T01.json": _sidecar("S01", "T01", "script")}
+    out = cs.twin_trial_endings(sidecars)
+    assert list(out.columns) == list(cs.TWIN_TRIAL_COLUMNS)
+    assert list(zip(out["subject"], out["trial"], out["ended"], strict=True)) == [
+        ("S01", "T01", "script"), ("S01", "T02", "script"), ("S02", "T01", "cap")]
+    assert list(out["duration_s"]) == [20.0, 24.5, 60.0]
+    assert cs.capped_trials(out) == 1
+    assert cs.capped_trials(out.iloc[:2]) == 0
+
+
+@pytest.mark.parametrize("meta", [{"subject": "S01"},  # recorded: no twin block
+                                  {"twin": {"ended": "timeout"}}])
+def test_twin_trial_endings_name_the_file_and_field_of_a_sidecar_without_an_ending(meta) -> None:
+    with pytest.raises(ValueError, match=r"^raw/S01/T03\.json: field twin\.ended is .*Fix: "):
+        cs.twin_trial_endings({"raw/S01/T03.json": meta})
+
+
+def test_variants_table_counts_each_variants_trials_and_capped_trials() -> None:
+    design, acc, claims = _variants()
+    ends = {"001": cs.twin_trial_endings({"a": _sidecar("S01", "T01", "script"),
+                                          "b": _sidecar("S01", "T02", "cap")}),
+            "002": cs.twin_trial_endings({"c": _sidecar("S01", "T01", "script")})}
+    out = cs.variants_table(design, acc, claims, {"001": 0.8, "002": 0.7}, ends)
+    assert list(out.columns)[-3:] == ["segmentation_kappa", "twin_trials",
+                                      "twin_capped_trials"]
+    assert list(out["twin_trials"]) == [2, 1]
+    assert list(out["twin_capped_trials"]) == [1, 0]
+    with pytest.raises(ValueError, match=r"variant\(s\) \['002'\]"):
+        cs.variants_table(design, acc, claims, None, {"001": ends["001"]})
+
+
 
 # ------------------------------------------------------------------------------------------
 # Hand-worked cases for hapsal.classification found by mutation testing (issue 14, point 6).

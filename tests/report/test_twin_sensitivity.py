@@ -26,9 +26,29 @@ def test_summary_lists_the_kappa_of_every_variant_in_order() -> None:
     assert lines[i + 4:i + 6] == ["- variant 001: kappa = 0.812", "- variant 002: kappa = 0.667"]
 
 
+def _endings(capped: int, clean: int) -> pd.DataFrame:
+    rows = ([("S12", f"T{k + 1:02d}", "Sc2", "cap") for k in range(capped)]
+            + [("S01", f"T{k + 1:02d}", "Sc1", "script") for k in range(clean)])
+    return pd.DataFrame(rows, columns=["subject", "trial", "scenario", "ended"])
+
+
+def test_summary_names_the_capped_trials_of_each_variant() -> None:
+    text = summary_markdown(*_inputs(), {"p": [0.0, 1.0]}, "lhs", 7, "n/a", None,
+                            {"001": _endings(0, 3), "002": _endings(1, 2),
+                             "003": _endings(7, 0)})
+    lines = text.splitlines()
+    i = lines.index("## Twin trials that ran into the duration cap")
+    assert lines[i + 4:i + 7] == [
+        "- variant 001: 0 of 3 trials",
+        "- variant 002: 1 of 3 trials (S12 T01 Sc2)",
+        "- variant 003: 7 of 7 trials (S12 T01 Sc2, S12 T02 Sc2, S12 T03 Sc2, S12 T04 Sc2, "
+        "S12 T05 Sc2, and 2 more)"]
+
+
 def test_summary_without_kappa_has_no_kappa_section() -> None:
     text = summary_markdown(*_inputs(), {"p": [0.0, 1.0]}, "lhs", 7, "n/a")
     assert "Segmentation agreement" not in text
+    assert "duration cap" not in text
     assert "- plane > space (all pairs): holds in 1 of 2 twin variants" in text
 
 

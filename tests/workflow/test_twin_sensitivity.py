@@ -59,10 +59,20 @@ def test_twin_sensitivity_target_on_the_tiny_config(tmp_path: Path) -> None:
     assert sens["sobol_s1"].isna().all() and sens["sobol_note"].str.contains("Latin").all()
     variants = pd.read_parquet(r / "variants.parquet")
     assert len(variants) == m and "acc_WPB" in variants
+    # how each variant's 2 dyads x 2 trials ended (config/test: S01, S02; Sc4, Sc5)
+    for row in variants.itertuples():
+        ends = pd.read_csv(r / f"variants/{row.variant}/twin_trials.csv")
+        assert list(zip(ends["subject"], ends["trial"], ends["scenario"], strict=True)) == [
+            ("S01", "T01", "Sc4"), ("S01", "T02", "Sc5"),
+            ("S02", "T01", "Sc4"), ("S02", "T02", "Sc5")]
+        assert set(ends["ended"]) <= {"script", "cap"}
+        assert row.twin_trials == 4
+        assert row.twin_capped_trials == (ends["ended"] == "cap").sum()
     for ext in ("png", "pdf"):
         assert (r / f"fig_twin_sensitivity.{ext}").stat().st_size > 1000
     text = (r / "summary.md").read_text()
     assert "holds in" in text and f"of {m} twin variants" in text
+    assert "## Twin trials that ran into the duration cap" in text
     # the variant's twin config differs from the default exactly in the drawn parameters
     twin = yaml.safe_load((work / "config/sections/twin_hhi.yaml").read_text())["twin_hhi"]
     v1 = json.loads((r / "variants/001/twin_hhi.json").read_text())

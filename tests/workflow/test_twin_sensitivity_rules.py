@@ -84,6 +84,12 @@ def test_each_variant_is_the_chapter2_rules_with_its_own_twin_config(tmp_path: P
         assert twin == variant_config(twin0, {k: float(row[k]) for k in names})
         assert twin["dyad"]["subject"]["reaction_time_s"]["mean"] == float(
             row["dyad.subject.reaction_time_s"])
+    # the variant command reads how each of its simulated trials ended (twin_trials.csv)
+    (var1,) = [s for s in shells if s.startswith("hapsal twin-sensitivity-variant")
+               and "--variant 001 " in s]
+    sidecars = re.search(r"--sidecars (.*?) --out-dir", var1).group(1).split()
+    assert sorted(sidecars) == [f"results/sensitivity/variants/001/raw/hhi/{s}/{t}.json"
+                                for s in ("S01", "S02") for t in ("T01", "T02")]
     # the variant's runs are the default rule's train-eval on the variant's dataset
     trains = [s for s in shells if s.startswith("hapsal train-eval")
               and "/variants/001/hhi/dataset.parquet" in s]

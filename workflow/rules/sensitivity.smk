@@ -179,11 +179,14 @@ rule twin_sensitivity_variant:
             if HHI_SIMULATED
             else _fail(SENS_NO_SUBJECT)
         ),
+        # how each simulated trial ended (script or duration cap): twin_trials.csv
+        sidecars=sens_trials("raw/hhi/{subject}/{trial}.json", HHI_SIMULATED),
     output:
         runs=f"{SENS_VDIR}/runs.csv",
         accuracy=f"{SENS_VDIR}/accuracy.csv",
         claims=f"{SENS_VDIR}/claims.csv",
         twin=f"{SENS_VDIR}/twin_hhi.json",
+        twin_trials=f"{SENS_VDIR}/twin_trials.csv",
     log:
         "results/logs/twin_sensitivity_variant/{variant}.log",
     wildcard_constraints:
@@ -208,7 +211,8 @@ rule twin_sensitivity_variant:
         " --twin-json {params.twin:q} --alpha {params.alpha} --test-trials {params.test:q}"
         " --design {input.design} --variant {wildcards.variant}"
         " --feature-sets {params.sets} --set-dirs {params.set_dirs}"
-        " --fold-dirs {params.fold_dirs} --out-dir {params.out} > {log} 2>&1"
+        " --fold-dirs {params.fold_dirs} --sidecars {input.sidecars}"
+        " --out-dir {params.out} > {log} 2>&1"
 
 
 rule twin_sensitivity_summary:
@@ -217,7 +221,7 @@ rule twin_sensitivity_summary:
         variants=expand(
             f"{SENS_DIR}/variants/{{variant}}/{{name}}.csv",
             variant=SENS_VARIANTS,
-            name=["accuracy", "claims", "segmentation_agreement_hhi"],
+            name=["accuracy", "claims", "segmentation_agreement_hhi", "twin_trials"],
         ),
     output:
         tables=expand(

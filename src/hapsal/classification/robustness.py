@@ -19,8 +19,12 @@ Tables (columns and units, also in ``results/sensitivity/summary.md``):
 
 ``variants``: one row per variant: ``variant``, ``block``, ``base``, the parameter values (in
 their twin_hhi units), ``acc_<run>`` (accuracy, %, per run FSB ... WPB, L1O_WPB) and
-``holds:<claim> | <criterion>`` (bool) and ``segmentation_kappa`` (Cohen's kappa, -1..1,
-of the variant's automatic segmentation against its twin ground truth).
+``holds:<claim> | <criterion>`` (bool), ``segmentation_kappa`` (Cohen's kappa, -1..1,
+of the variant's automatic segmentation against its twin ground truth), ``twin_trials`` and
+``twin_capped_trials`` (counts: the variant's simulated trials, and those of them that ran
+into ``twin_hhi.max_duration_s`` instead of ending by the script, :func:`twin_trial_endings`).
+``twin_trials`` (per variant, ``variants/<v>/twin_trials.csv``): ``subject, trial, scenario,
+ended`` (``script`` or ``cap``), ``duration_s`` (s), ``conflict_mode``.
 ``claims``: ``claim, criterion, holds_in, m, fraction`` (holds_in of m variants, fraction 0-1).
 ``accuracy``: ``run, m, mean_pct, sd_pct, min_pct, max_pct`` (accuracy %, SD with ddof 1).
 ``parameter_sensitivity``: ``run, parameter, m, spearman_rho, spearman_pvalue, sobol_s1,
@@ -205,11 +209,14 @@ def parameter_sensitivity(rho: pd.DataFrame, sobol: pd.DataFrame, note: str) -> 
 
 
 def variants_table(design: pd.DataFrame, accuracy: pd.DataFrame, claims: pd.DataFrame,
-                   kappa: Mapping[str, float] | None = None) -> pd.DataFrame:
+                   kappa: Mapping[str, float] | None = None,
+                   endings: Mapping[str, pd.DataFrame] | None = None) -> pd.DataFrame:
     """One row per variant: the design row, ``acc_<run>``, ``holds:<claim> | <criterion>``
     and, when ``kappa`` is given (variant -> Cohen's kappa of the automatic segmentation
-    against that variant's twin ground truth, :func:`segmentation_kappa`), a last column
-    ``segmentation_kappa`` (NaN for a variant without one)."""
+    against that variant's twin ground truth, :func:`segmentation_kappa`), a column
+    ``segmentation_kappa`` (NaN for a variant without one); when ``endings`` is given
+    (variant -> :func:`twin_trial_endings` table), the last columns ``twin_trials`` and
+    ``twin_capped_trials`` (counts; an error names a variant without a table)."""
     wide = wide_accuracy(accuracy).add_prefix("acc_")
     c = claims.assign(key="holds:" + claims["claim"] + " | " + claims["criterion"])
     holds = c.pivot(index="variant", columns="key", values="holds")[list(pd.unique(c["key"]))]
@@ -218,7 +225,53 @@ def variants_table(design: pd.DataFrame, accuracy: pd.DataFrame, claims: pd.Data
     if kappa is not None:
         k = {str(v): float(x) for v, x in kappa.items()}
         out["segmentation_kappa"] = [k.get(v, float("nan")) for v in out.index]
+    if endings is not None:
+        e = {str(v): t for v, t in endings.items()}
+        missing = [v for v in out.index if v not in e]
+        if missing:
+            raise ValueError(f"variants table: no twin trial endings for variant(s) {missing}. "
+                             "Fix: give each variant's twin_trials.csv.")
+        out["twin_trials"] = [len(e[v]) for v in out.index]
+        out["twin_capped_trials"] = [capped_trials(e[v]) for v in out.index]
     return out.reset_index()
+
+
+#: Columns of a variant's ``twin_trials.csv`` (:func:`twin_trial_endings`).
+TWIN_TRIAL_COLUMNS = ("subject", "trial", "scenario", "ended", "duration_s", "conflict_mode")
+#: How a simulated trial can end (``twin.ended`` of its raw sidecar).
+TWIN_ENDINGS = ("script", "cap")
+
+
+def twin_trial_endings(sidecars: Mapping[str, Mapping]) -> pd.DataFrame:
+    """How each simulated pHHI trial of a variant ended, from the ``twin`` block of its raw
+    sidecar (written by :func:`hapsal.twin.hhi.simulate.finish_trial`).
+
+    ``ended`` is ``script`` (the trial ended ``settle_after_end_s`` after the experimenter's
+    D) or ``cap`` (it ran into ``twin_hhi.max_duration_s``: the dyad never finished its
+    script, a twin stalemate whose samples can dominate a variant's conflict time and so
+    its segmentation kappa; docs/segmentation_pHHI.md, "A stalemate of the twin").
+    ``sidecars`` maps a name for errors (the file) to its parsed JSON. One row per trial,
+    sorted by subject and trial; columns :data:`TWIN_TRIAL_COLUMNS`."""
+    rows = []
+    for name, meta in sidecars.items():
+        twin = meta.get("twin") if isinstance(meta, Mapping) else None
+        ended = twin.get("ended") if isinstance(twin, Mapping) else None
+        if ended not in TWIN_ENDINGS:
+            raise ValueError(
+                f"{name}: field twin.ended is {ended!r}; expected one of {list(TWIN_ENDINGS)} "
+                "as the pHHI twin writes it. Fix: re-simulate the trial (`hapsal "
+                "simulate-hhi`); a recorded trial has no twin block and is no variant trial.")
+        rows.append({"subject": meta.get("subject"), "trial": meta.get("trial"),
+                     "scenario": meta.get("scenario"), "ended": ended,
+                     "duration_s": float(twin.get("duration_s", float("nan"))),
+                     "conflict_mode": twin.get("conflict_mode")})
+    out = pd.DataFrame(rows, columns=list(TWIN_TRIAL_COLUMNS))
+    return out.sort_values(["subject", "trial"], kind="stable").reset_index(drop=True)
+
+
+def capped_trials(endings: pd.DataFrame) -> int:
+    """Number of trials of a :func:`twin_trial_endings` table that ran into the cap."""
+    return int((endings["ended"] == "cap").sum())
 
 
 def segmentation_kappa(agreement: pd.DataFrame) -> float:

@@ -24,6 +24,8 @@ OUT_TABLES = ("claims", "accuracy", "parameter_sensitivity", "variants")
 #: A variant's segmentation agreement table (the workflow's rule writes it in the variant's
 #: folder): its kappa is the ``segmentation_kappa`` column of the variants table.
 AGREEMENT = "segmentation_agreement_hhi.csv"
+#: How the variant's simulated trials ended (``--sidecars`` of the variant command).
+TWIN_TRIALS = "twin_trials.csv"
 
 
 def _sensitivity(args: argparse.Namespace) -> TwinSensitivity:
@@ -55,9 +57,20 @@ def _design(args: argparse.Namespace) -> None:
     write_parquet(table, Path(args.out).with_suffix(".parquet"))
 
 
+def _read_sidecars(paths: list[str]) -> dict[str, dict]:
+    out = {}
+    for p in paths:
+        try:
+            out[p] = json.loads(Path(p).read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise CliError(f"{p}: cannot read the trial sidecar ({exc}). Fix: re-simulate the "
+                           "variant's trial (`hapsal simulate-hhi`).") from None
+    return out
+
+
 def _variant(args: argparse.Namespace) -> None:
     """Tables of one variant from its Chapter 2 runs (made by the workflow's rules)."""
-    from hapsal.classification.robustness import variant_tables
+    from hapsal.classification.robustness import twin_trial_endings, variant_tables
     from hapsal.cli.robustness import _split_pairs
     from hapsal.io.atomic import write_csv, write_json
     from hapsal.report.provenance import write_provenance
@@ -78,17 +91,21 @@ def _variant(args: argparse.Namespace) -> None:
     folds = [json.loads((Path(d) / "metrics.json").read_text())["accuracy"]
              for d in args.fold_dirs]
     accuracy, claims = variant_tables(args.variant, runs, pairs, folds, args.alpha)
+    endings = twin_trial_endings(_read_sidecars(args.sidecars))
     out = Path(args.out_dir)
     write_json({"variant": args.variant, "values": values, "twin_hhi": twin},
                out / "twin_hhi.json")
     write_csv(runs, out / "runs.csv")
     write_csv(accuracy, out / "accuracy.csv")
     write_csv(claims, out / "claims.csv")
+    write_csv(endings, out / TWIN_TRIALS)
     inputs = [args.design] + [str(Path(d) / "metrics.json")
                               for d in [*args.set_dirs, *args.fold_dirs]]
     for name in ("runs.csv", "accuracy.csv", "claims.csv"):
         write_provenance(out / name, inputs, {"variant": args.variant, "values": values},
                          "twin_sensitivity_variant")
+    write_provenance(out / TWIN_TRIALS, list(args.sidecars), {"variant": args.variant},
+                     "twin_sensitivity_variant")
 
 
 def _summary(args: argparse.Namespace) -> None:
@@ -110,10 +127,12 @@ def _summary(args: argparse.Namespace) -> None:
     claims = pd.concat([pd.read_csv(Path(d) / "claims.csv", **read) for d in args.variant_dirs],
                        ignore_index=True)
     design = design[design["variant"].isin(set(acc["variant"]))].reset_index(drop=True)
-    kappa = {}
+    kappa, endings = {}, {}
     for d in args.variant_dirs:
         variant = str(pd.read_csv(Path(d) / "accuracy.csv", **read)["variant"].iloc[0])
         kappa[variant] = cs.segmentation_kappa(pd.read_csv(Path(d) / AGREEMENT))
+        endings[variant] = pd.read_csv(Path(d) / TWIN_TRIALS,
+                                       dtype={"subject": str, "trial": str})
     spread = cs.accuracy_spread(acc)
     sobol, note = cs.sobol_first_order(design, acc, names, SOBOL_MIN_BASE, sens.seed)
     tables = {
@@ -121,11 +140,11 @@ def _summary(args: argparse.Namespace) -> None:
         "accuracy": spread,
         "parameter_sensitivity": cs.parameter_sensitivity(
             cs.rank_correlations(design, acc, names), sobol, note),
-        "variants": cs.variants_table(design, acc, claims, kappa),
+        "variants": cs.variants_table(design, acc, claims, kappa, endings),
     }
     out = Path(args.out_dir)
     inputs = [args.design] + [str(Path(d) / n) for d in args.variant_dirs
-                              for n in ("accuracy.csv", "claims.csv", AGREEMENT)]
+                              for n in ("accuracy.csv", "claims.csv", AGREEMENT, TWIN_TRIALS)]
     for name, df in tables.items():
         write_csv(df, out / f"{name}.csv")
         write_parquet(df, out / f"{name}.parquet")
@@ -134,7 +153,8 @@ def _summary(args: argparse.Namespace) -> None:
     figure_twin_sensitivity(tables["variants"], names, list(pd.unique(acc["run"])),
                             out / "fig_twin_sensitivity")
     text = summary_markdown(tables["claims"], spread, tables["parameter_sensitivity"],
-                               sens.parameters, sens.method, sens.seed, note, kappa)
+                               sens.parameters, sens.method, sens.seed, note, kappa,
+                               endings)
     atomic_write(out / "summary.md", lambda tmp: tmp.write_text(text))
 
 
@@ -159,6 +179,9 @@ def add_sensitivity_commands(sub) -> None:
                    help="the variant's train-eval folder of each feature set, in that order")
     p.add_argument("--fold-dirs", nargs="+", required=True,
                    help="the variant's WPB leave-one-subject-out folds")
+    p.add_argument("--sidecars", nargs="+", required=True,
+                   help="the raw JSON sidecars of the variant's simulated trials (how each "
+                        "ended: twin_trials.csv)")
     p.add_argument("--out-dir", required=True)
     p.set_defaults(func=_variant)
 

@@ -10,13 +10,19 @@ import pandas as pd
 
 from hapsal.report.summarize import to_markdown
 
+#: Capped trials named per variant in the summary (the table lists all of them).
+MAX_NAMED = 5
+
 
 def summary_markdown(claims: pd.DataFrame, spread: pd.DataFrame, sens: pd.DataFrame,
                      ranges: Mapping[str, Sequence[float]], method: str, seed: int,
-                     note: str, kappa: Mapping[str, float] | None = None) -> str:
+                     note: str, kappa: Mapping[str, float] | None = None,
+                     endings: Mapping[str, pd.DataFrame] | None = None) -> str:
     """Short Markdown summary: claims "holds in x of M", spreads, strongest parameters and,
-    when given, the segmentation's kappa per variant (tables of
-    :mod:`hapsal.classification.robustness`)."""
+    when given, the segmentation's kappa per variant and how many of each variant's trials
+    ran into the twin's duration cap, naming them (tables of
+    :mod:`hapsal.classification.robustness`; ``endings``: variant ->
+    :func:`~hapsal.classification.robustness.twin_trial_endings` table)."""
     m = int(spread["m"].max()) if len(spread) else 0
     lines = ["# Twin sensitivity analysis (pHHI, Chapter 2)", "",
              f"{m} twin variants ({method}, seed {seed}) drawn from these ranges "
@@ -46,6 +52,20 @@ def summary_markdown(claims: pd.DataFrame, spread: pd.DataFrame, sens: pd.DataFr
                   "ground truth (frames of all its dyads; `hapsal.segmentation.agreement`; "
                   "column `segmentation_kappa` of `variants.csv`).", ""]
         lines += [f"- variant {v}: kappa = {k:.3f}" for v, k in kappa.items()]
+    if endings:
+        lines += ["", "## Twin trials that ran into the duration cap", "",
+                  "A trial that reaches `twin_hhi.max_duration_s` never finished its script "
+                  "(a twin stalemate, docs/segmentation_pHHI.md); its samples can dominate a "
+                  "variant's conflict time, kappa and accuracies, so such a variant is read "
+                  "with care (column `twin_capped_trials` of `variants.csv`; per trial "
+                  "`variants/<variant>/twin_trials.csv`).", ""]
+        for v, e in endings.items():
+            capped = e[e["ended"] == "cap"]
+            named = ", ".join(f"{r.subject} {r.trial} {r.scenario}"
+                              for r in capped.iloc[:MAX_NAMED].itertuples())
+            more = f", and {len(capped) - MAX_NAMED} more" if len(capped) > MAX_NAMED else ""
+            lines.append(f"- variant {v}: {len(capped)} of {len(e)} trials"
+                         + (f" ({named}{more})" if len(capped) else ""))
     lines += ["", "Columns and units of the tables: `hapsal.classification.robustness` "
               "(module docstring) and docs/twin_phhi.md, *Twin sensitivity analysis*.", ""]
     return "\n".join(lines)
