@@ -26,6 +26,12 @@ def cmd_simulate_hhi(args: argparse.Namespace) -> None:
         write_csv(sim.truth, out / f"{trial}.truth.csv")
         log.info("simulate-hhi: subject %s trial %s (%s): %d sample(s), %d behaviour(s)",
                  args.subject, trial, sim.meta["scenario"], len(sim.data), len(sim.truth))
+        if sim.meta["twin"]["ended"] == "cap":
+            # kept, not dropped: a stalled dyad is a result of the twin, said where it happens
+            log.warning("simulate-hhi: subject %s trial %s (%s) ran into twin_hhi."
+                        "max_duration_s = %g s before the experimenter's script ended (a "
+                        "twin stalemate; docs/twin_sensitivity.md)", args.subject, trial,
+                        sim.meta["scenario"], cfg.max_duration_s)
 
 
 def cmd_simulate_hri(args: argparse.Namespace) -> None:
