@@ -115,7 +115,7 @@ def _frames(twin, recs: list[dict], subject: str,
             continue
         speed, rate = true_motion(r["log_pose"], fs)
         # per-sample intention (decimated log -> 1 kHz by index)
-        dec = int(round(fs * float(twin["truth"]["decimation_s"])))
+        dec = int(round(fs * float(twin.truth.decimation_s)))
         I = r["intents"][np.minimum(np.arange(n) // dec, len(r["intents"]) - 1)]
         kE, kS, eE, eS = I[:, 1], I[:, 6], I[:, 5], I[:, 10]
         # truth segment of each sample, its bounds and what follows it (touching segment)
@@ -166,12 +166,12 @@ def _crosstab(df: pd.DataFrame, by: str, kind: str) -> pd.DataFrame:
     return out
 
 
-def _breakdown(twin: dict, df: pd.DataFrame, full: bool) -> None:
+def _breakdown(twin, df: pd.DataFrame, full: bool) -> None:
     """Print the crosstabs of truth CT and CR samples (``full``: all groupings)."""
-    tr = twin["truth"]
+    tr = twin.truth
     for kind, mv, edges, unit, lim, exc in (
-            ("CT", "speed", SPEED_BINS, "m/s", tr["static_excursion_m"], "excursion_m"),
-            ("CR", "rate", RATE_BINS, "rad/s", tr["static_excursion_rad"], "excursion_rad")):
+            ("CT", "speed", SPEED_BINS, "m/s", tr.static_excursion_m, "excursion_m"),
+            ("CR", "rate", RATE_BINS, "rad/s", tr.static_excursion_rad, "excursion_rad")):
         d = df[df["truth"] == kind].copy()
         d["motion"] = _bins(d[mv].to_numpy(), edges, unit)
         d["edge"] = np.where(d["since_onset_s"] < EDGE_S, "onset (first 0.3 s)",
