@@ -3,13 +3,16 @@ variants, without a Snakemake run (docs/segmentation_pHHI.md, "Measured").
 
     python benchmarks/segmentation_harness.py simulate default S01,S02 [scratch]
     python benchmarks/segmentation_harness.py simulate 001 S01,S02,S03,S04 [scratch]
+    python benchmarks/segmentation_harness.py simulate protocol S01,S02 [scratch]
     python benchmarks/segmentation_harness.py agree default[,001,...] ['{"key": value}'] [scratch]
     python benchmarks/segmentation_harness.py agree default '{}' [scratch] --by-sequence
     python benchmarks/segmentation_harness.py stalls default[,001,...] [scratch]
     python benchmarks/segmentation_harness.py confusion default ['{"key": value}'] [scratch]
 
 ``simulate`` runs the pHHI twin once per dyad (seed 1000 + subject number, as in
-config/subjects.tsv; variant = a row of the shipped twin_sensitivity design) and stores
+config/subjects.tsv; variant = a row of the shipped twin_sensitivity design, or
+``protocol``: the default twin with every conflict resolved as the paper's protocol
+instructs, the subject yielding, Sections 2.1.3-2.1.4) and stores
 the torque tables and ground truth in ``scratch`` (default /tmp/hapsal_seg); ``agree``
 segments every stored trial with config/sections/segmentation.yaml (optionally overriding
 ``segmentation.hhi`` keys with a JSON object) and prints the pooled agreement; ``stalls``
@@ -57,7 +60,12 @@ def simulate(which: str, subjects: list[str], scratch: Path) -> None:
     order = yaml.safe_load((ROOT / "config/config.yaml").read_text())["hhi"]["trial_order"]
     trials = [(f"T{i + 1:02d}", s) for i, s in enumerate(order)]
     cfg = hhi.load_config(ROOT / "config/sections/twin_hhi.yaml")
-    if which != "default":
+    if which == "protocol":
+        data = cfg.as_dict()
+        data["conflict"]["resolution_probabilities"] = {
+            "subject_yields": 1.0, "compromise": 0.0, "hold_weakens": 0.0}
+        cfg = typed("twin_hhi", data)
+    elif which != "default":
         ts = yaml.safe_load((ROOT / "config/sections/twin_sensitivity.yaml").read_text())[
             "twin_sensitivity"]
         design = sens.draw_variants(ts["parameters"], ts["m"], ts["seed"], ts["method"])
