@@ -269,9 +269,14 @@ def twin_trial_endings(sidecars: Mapping[str, Mapping]) -> pd.DataFrame:
     return out.sort_values(["subject", "trial"], kind="stable").reset_index(drop=True)
 
 
+def capped_rows(endings: pd.DataFrame) -> pd.DataFrame:
+    """The rows of a :func:`twin_trial_endings` table whose trial ran into the cap."""
+    return endings[endings["ended"] == "cap"]
+
+
 def capped_trials(endings: pd.DataFrame) -> int:
     """Number of trials of a :func:`twin_trial_endings` table that ran into the cap."""
-    return int((endings["ended"] == "cap").sum())
+    return len(capped_rows(endings))
 
 
 def segmentation_kappa(agreement: pd.DataFrame) -> float:

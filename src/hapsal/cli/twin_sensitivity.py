@@ -122,14 +122,15 @@ def _summary(args: argparse.Namespace) -> None:
     names = [k for k, _, _ in parameter_ranges(sens.parameters)]
     design = _read_design(args.design)
     read = {"dtype": {"variant": str}}
-    acc = pd.concat([pd.read_csv(Path(d) / "accuracy.csv", **read) for d in args.variant_dirs],
-                    ignore_index=True)
+    # each variant's accuracy table read once: pooled below, and it names its variant
+    accs = [pd.read_csv(Path(d) / "accuracy.csv", **read) for d in args.variant_dirs]
+    acc = pd.concat(accs, ignore_index=True)
     claims = pd.concat([pd.read_csv(Path(d) / "claims.csv", **read) for d in args.variant_dirs],
                        ignore_index=True)
     design = design[design["variant"].isin(set(acc["variant"]))].reset_index(drop=True)
     kappa, endings = {}, {}
-    for d in args.variant_dirs:
-        variant = str(pd.read_csv(Path(d) / "accuracy.csv", **read)["variant"].iloc[0])
+    for d, a in zip(args.variant_dirs, accs, strict=True):
+        variant = str(a["variant"].iloc[0])
         kappa[variant] = cs.segmentation_kappa(pd.read_csv(Path(d) / AGREEMENT))
         endings[variant] = pd.read_csv(Path(d) / TWIN_TRIALS,
                                        dtype={"subject": str, "trial": str})

@@ -8,6 +8,7 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
+from hapsal.classification.robustness import capped_rows
 from hapsal.report.summarize import to_markdown
 
 #: Capped trials named per variant in the summary (the table lists all of them).
@@ -60,7 +61,7 @@ def summary_markdown(claims: pd.DataFrame, spread: pd.DataFrame, sens: pd.DataFr
                   "with care (column `twin_capped_trials` of `variants.csv`; per trial "
                   "`variants/<variant>/twin_trials.csv`).", ""]
         for v, e in endings.items():
-            capped = e[e["ended"] == "cap"]
+            capped = capped_rows(e)
             named = ", ".join(f"{r.subject} {r.trial} {r.scenario}"
                               for r in capped.iloc[:MAX_NAMED].itertuples())
             more = f", and {len(capped) - MAX_NAMED} more" if len(capped) > MAX_NAMED else ""
