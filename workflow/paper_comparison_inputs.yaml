@@ -18,6 +18,8 @@ rate_sensitivity_hhi: results/tables/rate_sensitivity_hhi.csv
 label_ablation_hhi: results/tables/label_ablation_hhi.csv
 segmentation_agreement_hhi: results/tables/segmentation_agreement_hhi.csv
 segmentation_readings_hhi: results/tables/segmentation_readings_hhi.csv
+segmentation_by_resolution_hhi: results/tables/segmentation_by_resolution_hhi.csv
+twin_trials_hhi: results/tables/twin_trials_hhi.csv
 matched_sequences_hhi: results/hhi/segments/matched_sequences.csv
 twin_sensitivity_claims_hhi: results/sensitivity/claims.csv
 ci_hri: results/hri/compare/ci.csv

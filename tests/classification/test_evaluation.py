@@ -121,6 +121,17 @@ def test_bootstrap_identical_subjects_collapse_ci():
         bootstrap_ci(df.drop(columns=["subject"]), n_boot=10, seed=0)
 
 
+def test_bootstrap_of_one_subject_has_no_interval():
+    # one L1O fold: every replicate redraws the one subject, so the "CI" would be the point
+    one = pd.DataFrame({"subject": "S1", "y_true": ["HT", "CT", "HR", "CR"],
+                        "y_pred": ["HT", "CT", "CT", "CR"]})
+    res = bootstrap_ci(one, n_boot=50, seed=0)
+    assert res["accuracy"] == pytest.approx(0.75) and res["ber"] == pytest.approx(0.25)
+    assert all(np.isnan(res[k]) for k in ("accuracy_low", "accuracy_high", "ber_low",
+                                          "ber_high"))
+    assert res["n_subjects"] == 1 and res["n_boot"] == 50
+
+
 def test_mcnemar_exact_hand_computed():
     # 10 discordant pairs (< 25): exact two-sided binomial, p = 2 * P(X <= 2 | 10, 1/2)
     res = mcnemar_paired(*_paired(30, 8, 2, 5))

@@ -43,6 +43,14 @@ def _t2_pvalue(t: float) -> float:
 
 
 # ------------------------------------------------------------ repeated splits, claim table
+@pytest.mark.parametrize("diff", [[0.3] * 10, [0.1] * 3, [0.1] * 10])
+def test_corrected_paired_ttest_of_equal_differences_is_not_testable(diff) -> None:
+    # the rounded mean of ten 0.3s leaves var ~ 1e-33 > 0: it must not give t ~ 1e16
+    res = corrected_paired_ttest(diff, 0.5)
+    assert res["mean_diff"] == pytest.approx(diff[0]) and res["df"] == len(diff) - 1
+    assert np.isnan(res["t"]) and np.isnan(res["pvalue"])
+
+
 def test_corrected_paired_ttest_small_k() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no "mean of empty slice" / ddof warnings

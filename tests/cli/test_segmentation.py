@@ -177,3 +177,52 @@ def test_segment_hri_reads_a_recorded_trial_through_its_import_spec(tmp_path):
     prov = json.loads(Path(f"{out}.prov.json").read_text())
     assert {Path(p).name for p in prov["inputs"]} == {"T01.json", "import.yaml", "T01.csv",
                                                       "T01.parquet"}
+
+
+def _by_resolution_files(tmp_path, mode_of: dict[str, str]):
+    """Two hand-made pHHI trials of 10 frames: T01 segmented right, T02 missing half its CT."""
+    torque, segments, truth = [], [], []
+    rows = []
+    for trial, auto_ct in (("T01", 0.6), ("T02", 0.8)):
+        d = tmp_path / trial
+        d.mkdir()
+        t = d / f"{trial}.parquet"
+        pd.DataFrame({"time": np.arange(10) * 0.1}).to_parquet(t)
+        t.with_suffix(".json").write_text(json.dumps({"subject": "S01", "trial": trial}))
+        s, g = d / f"{trial}.csv", d / f"{trial}.truth.csv"
+        pd.DataFrame({"t_start": [auto_ct], "t_end": [1.0], "behaviour": ["CT"]}).to_csv(
+            s, index=False)
+        pd.DataFrame({"t_start": [0.6], "t_end": [1.0], "behaviour": ["CT"]}).to_csv(
+            g, index=False)
+        torque.append(str(t))
+        segments.append(str(s))
+        truth.append(str(g))
+        if trial in mode_of:
+            rows.append({"subject": "S01", "trial": trial, "scenario": "Sc1",
+                         "ended": "script", "duration_s": 1.0, "conflict_mode": mode_of[trial]})
+    table = tmp_path / "twin_trials.csv"
+    pd.DataFrame(rows).to_csv(table, index=False)
+    return ["--torque", *torque, "--segments", *segments, "--truth", *truth,
+            "--twin-trials", str(table), "--classes", "HT", "CT", "HR", "CR"], table
+
+
+def test_agreement_by_resolution_pools_the_trials_of_each_conflict_mode(tmp_path):
+    args, _ = _by_resolution_files(tmp_path, {"T01": "hold_weakens", "T02": "subject_yields"})
+    out = tmp_path / "by_resolution.csv"
+    main(["agreement-by-resolution", *args, "--out", str(out)])
+    ct = pd.read_csv(out).query("`class` == 'CT'").set_index("group")
+    # the config's order (subject_yields before hold_weakens), then the pooled rows
+    assert ct.index.tolist() == ["subject_yields", "hold_weakens", "all"]
+    assert ct["recall"].tolist() == pytest.approx([0.5, 1.0, 0.75])
+    assert ct.loc["subject_yields", "share_of_misses"] == pytest.approx(1.0)
+    assert ct["trials"].tolist() == [1, 1, 2]
+
+
+def test_agreement_by_resolution_names_a_trial_missing_from_the_twin_trials(tmp_path, capsys):
+    args, table = _by_resolution_files(tmp_path, {"T01": "compromise"})
+    out = tmp_path / "by_resolution.csv"
+    with pytest.raises(SystemExit):
+        main(["agreement-by-resolution", *args, "--out", str(out)])
+    assert not out.exists()
+    err = capsys.readouterr().err
+    assert err.startswith(f"hapsal: error: {table}: no row for subject S01 trial T02 (of ")

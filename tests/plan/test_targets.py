@@ -22,6 +22,8 @@ from hapsal.plan.targets import (
 ROOT = Path(__file__).resolve().parents[2]
 CH2 = ["results/tables/segmentation_agreement_hhi.csv",
        "results/tables/segmentation_readings_hhi.csv",  # simulated dyads: the twin's truth
+       "results/tables/segmentation_by_resolution_hhi.csv",  # ... and its conflict endings
+       "results/tables/twin_trials_hhi.csv",
        "results/tables/classification_hhi.csv",
        *fig("fig2_7_force_sets"), *fig("fig2_13_selected_subsets"),
        *fig("fig2_5_wrench_patterns"), "results/tables/repeated_splits_summary_hhi.csv",
@@ -60,6 +62,8 @@ def test_paper_comparison_roles_follow_the_chapters(tmp_path):
     files = yaml.safe_load((ROOT / "workflow/paper_comparison_inputs.yaml").read_text())
     hhi_only = paper_comparison_inputs(plan_of(tmp_path, TWO_DYADS), files)
     assert "classification_hhi" in hhi_only and "repeated_splits_claims_hhi" in hhi_only
+    # simulated dyads: the agreement per conflict resolution and the twin's trial endings
+    assert {"segmentation_by_resolution_hhi", "twin_trials_hhi"} <= set(hhi_only)
     assert not any(r.endswith("_hri") for r in hhi_only)
     both = paper_comparison_inputs(plan_of(tmp_path, TWO_DYADS + PHRI), files)
     assert {"ci_hri", "tukey_hri", "online_quality_hri"} <= set(both)

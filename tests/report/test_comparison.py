@@ -530,3 +530,29 @@ def test_segmentation_readings_rows_give_each_reading_its_recalls_and_kappa(tmp_
     assert "| grasp | yes | 0.750 | 0.610 | 0.820 | 0.800 | 0.500 | 0.790 |" in lines
     assert "| horizontal | no | 0.750 | 0.770 | 0.830 | 0.820 | 0.500 | 0.800 |" in lines
     assert segmentation_readings_lines({}) == []
+
+
+def test_segmentation_by_resolution_rows_give_each_group_and_the_capped_count(tmp_path):
+    from hapsal.report.comparison import segmentation_by_resolution_lines
+
+    rows = [{"group": g, "trials": n, "class": c, "recall": rec, "kappa": k,
+             "share_of_truth": 0.5, "share_of_misses": miss if c == "CT" else 0.2}
+            for g, n, k, miss, recs in (("subject_yields", 3, 0.88, 0.1, (0.92, 0.90)),
+                                        ("compromise", 1, 0.58, 0.9, (0.29, 0.54)),
+                                        ("all", 4, 0.80, 1.0, (0.62, 0.80)))
+            for c, rec in zip(("CT", "CR"), recs, strict=True)]
+    path = tmp_path / "by_resolution.csv"
+    pd.DataFrame(rows).to_csv(path, index=False)
+    trials = tmp_path / "twin_trials.csv"
+    pd.DataFrame({"subject": ["S01"] * 4, "trial": ["T01", "T02", "T03", "T04"],
+                  "ended": ["script", "cap", "script", "script"]}).to_csv(trials, index=False)
+    lines = segmentation_by_resolution_lines({"segmentation_by_resolution_hhi": path,
+                                              "twin_trials_hhi": trials})
+    assert "| subject_yields | 3 | 0.920 | 0.900 | 0.880 | 0.500 | 0.100 |" in lines
+    assert "| compromise | 1 | 0.290 | 0.540 | 0.580 | 0.500 | 0.900 |" in lines
+    assert "| all | 4 | 0.620 | 0.800 | 0.800 | 0.500 | 1.000 |" in lines
+    assert lines[-1].startswith("1 of 4 simulated trials ran into the duration cap")
+    # without the endings table: no count; without the table: no section
+    assert not any("duration cap" in x for x in segmentation_by_resolution_lines(
+        {"segmentation_by_resolution_hhi": path})[-2:])
+    assert segmentation_by_resolution_lines({}) == []

@@ -263,3 +263,61 @@ def test_agreement_of_trials_pools_frames():
     assert table.loc["CP", ["n_truth", "n_auto", "n_both"]].tolist() == [8, 4, 4]
     # non-pause frames: trial a 0-4 and 6-9 (9, 4 right), trial b 8 (all right): 12 / 17
     assert table.loc["HT", "accuracy"] == pytest.approx(12 / 17)
+
+
+# --------------------------------------------------------------------------- by group
+def _by_group_trials():
+    """Two hand-made trials of 10 frames: a (all right) and b (half its CT missed)."""
+    from hapsal.segmentation.agreement import agreement
+
+    time = np.arange(10) * 0.1
+    truth = _segments([(0.0, 0.4, "HT"), (0.6, 1.0, "CT")])  # 0-3 HT, 6-9 CT
+    half = _segments([(0.0, 0.4, "HT"), (0.8, 1.0, "CT")])  # CT frames 6, 7 missed
+    return [agreement(time, truth, truth, ["HT", "CT"]),
+            agreement(time, half, truth, ["HT", "CT"])]
+
+
+def test_agreement_by_group_pools_each_group_and_all_trials():
+    from hapsal.segmentation.agreement import GROUP_COLUMNS, agreement_by_group
+
+    a, b = _by_group_trials()
+    table = agreement_by_group([a, b, a], ["protocol", "compromise", "protocol"],
+                               order=["protocol", "compromise"])
+    assert list(table.columns) == GROUP_COLUMNS
+    assert list(dict.fromkeys(table["group"])) == ["protocol", "compromise", "all"]
+    ct = table[table["class"] == "CT"].set_index("group")
+    assert ct["trials"].tolist() == [2, 1, 3]
+    assert ct.loc["protocol", "recall"] == pytest.approx(1.0)
+    assert ct.loc["compromise", "recall"] == pytest.approx(0.5)
+    assert ct.loc["all", "recall"] == pytest.approx(10 / 12)
+    # truth CT frames 4 + 4 + 4: the compromise trial holds a third of them and both misses
+    assert ct.loc["compromise", "share_of_truth"] == pytest.approx(1 / 3)
+    assert ct.loc["compromise", "share_of_misses"] == pytest.approx(1.0)
+    assert ct.loc["protocol", "share_of_misses"] == pytest.approx(0.0)
+    # the pooled rows are agreement_table of every trial
+    pooled = table[table["group"] == "all"].reset_index(drop=True)
+    ref = agreement_table([a, b, a])
+    pd.testing.assert_frame_equal(pooled[list(ref.columns)], ref)
+    # HT is never missed: no miss to share out
+    ht = table[table["class"] == "HT"].set_index("group")
+    assert ht["share_of_misses"].isna().all()
+    assert ht.loc["all", "share_of_truth"] == pytest.approx(1.0)
+
+
+def test_agreement_by_group_orders_unlisted_groups_by_name():
+    from hapsal.segmentation.agreement import agreement_by_group
+
+    a, b = _by_group_trials()
+    table = agreement_by_group([a, b, a], ["zeta", "beta", "alpha"], order=["beta", "none"])
+    assert list(dict.fromkeys(table["group"])) == ["beta", "alpha", "zeta", "all"]
+
+
+def test_agreement_by_group_errors_name_the_problem():
+    from hapsal.segmentation.agreement import agreement_by_group
+
+    a, b = _by_group_trials()
+    with pytest.raises(ValueError, match=r"^agreement_by_group: 2 trial result\(s\) for 1 "
+                       r"group label\(s\); give one label per trial$"):
+        agreement_by_group([a, b], ["x"])
+    with pytest.raises(ValueError, match="a group is named 'all', the name of the pooled rows"):
+        agreement_by_group([a, b], ["all", "x"])

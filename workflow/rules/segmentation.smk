@@ -133,6 +133,50 @@ rule matched_sequences_hhi:
         " --out {output.csv} > {log} 2>&1"
 
 
+# Ours (twin only): the pHHI segmentation agreement per way the twin's conflicts ended
+# (twin.conflict_mode; docs/segmentation_pHHI.md, "By conflict resolution").
+rule segmentation_by_resolution_hhi:
+    input:
+        table=study_files(
+            "results/hhi/torque/{subject}/{trial}.parquet",
+            "hhi",
+            TRUTH_SUBJECTS["hhi"],
+        ),
+        sidecar=study_files(
+            "results/hhi/torque/{subject}/{trial}.json", "hhi", TRUTH_SUBJECTS["hhi"]
+        ),
+        segments=study_files(
+            "results/hhi/segments/{subject}/{trial}.csv", "hhi", TRUTH_SUBJECTS["hhi"]
+        ),
+        truth=study_files(
+            "raw/hhi/{subject}/{trial}.truth.csv", "hhi", TRUTH_SUBJECTS["hhi"]
+        ),
+        twin_trials="results/tables/twin_trials_hhi.csv",
+    output:
+        csv=report(
+            "results/tables/segmentation_by_resolution_hhi.csv",
+            caption="../report/segmentation.rst",
+            category="2. Segmentation",
+        ),
+        prov="results/tables/segmentation_by_resolution_hhi.csv.prov.json",
+    log:
+        "results/logs/segmentation_by_resolution_hhi.log",
+    benchmark:
+        "results/benchmarks/segmentation_by_resolution_hhi/all.tsv"
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    params:
+        classes=CLASSES["hhi"],
+    shell:
+        "hapsal agreement-by-resolution --torque {input.table} --segments {input.segments}"
+        " --truth {input.truth} --twin-trials {input.twin_trials}"
+        " --classes {params.classes} --out {output.csv} > {log} 2>&1"
+
+
 # Ours (twin only): the pHHI segmentation under each reading of Section 2.1.5's conflict
 # direction, against the ground truth (hapsal.segmentation.readings).
 rule segmentation_readings_hhi:

@@ -28,3 +28,25 @@ rule simulate_hhi:
         "hapsal simulate-hhi --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --trials {params.trials}"
         " --out-dir {params.out} > {log} 2>&1"
+
+
+# Ours (twin only): how each simulated pHHI trial ended (script or duration cap) and how
+# its conflicts were resolved (hapsal.classification.robustness.twin_trial_endings).
+rule twin_trials_hhi:
+    input:
+        sidecar=study_files("raw/hhi/{subject}/{trial}.json", "hhi", HHI_SIMULATED),
+    output:
+        csv="results/tables/twin_trials_hhi.csv",
+        prov="results/tables/twin_trials_hhi.csv.prov.json",
+    log:
+        "results/logs/twin_trials_hhi.log",
+    benchmark:
+        "results/benchmarks/twin_trials_hhi/all.tsv"
+    conda:
+        "../envs/hapsal.yaml"
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    shell:
+        "hapsal twin-trials --sidecars {input.sidecar} --out {output.csv} > {log} 2>&1"

@@ -115,7 +115,10 @@ def bootstrap_ci(
     defaults to the sorted labels seen. Draws come from ``numpy.random.default_rng(seed)``.
     Returns a flat (CSV-row ready) dict: ``accuracy, accuracy_low, accuracy_high, ber,
     ber_low, ber_high, n_boot, level, seed, n_subjects``; the point estimates use all data,
-    the bounds are the ``(1 -+ level) / 2`` percentiles of the replicates.
+    the bounds are the ``(1 -+ level) / 2`` percentiles of the replicates. With one
+    subject the bounds are NaN: every replicate would redraw that subject, so its
+    "interval" would be the point estimate, not a measure of between-subject spread
+    (e.g. one L1O fold; its folds' spread is the L1O CI, ``L1O_pooled``).
     """
     missing = [c for c in ("subject", "y_true", "y_pred") if c not in pred_df.columns]
     if missing:
@@ -143,15 +146,18 @@ def bootstrap_ci(
         ]
     )
     m = len(subjects)
-    rng = np.random.default_rng(seed)
-    draws = rng.integers(0, m, size=(int(n_boot), m))
-    weights = np.stack([np.bincount(d, minlength=m) for d in draws])
-    pooled = np.einsum("bs,sij->bij", weights, per_subject)
-    acc_b, ber_b = _acc_ber(pooled)
     acc, ber = _acc_ber(per_subject.sum(axis=0))
-    q = [(1.0 - level) / 2.0 * 100.0, (1.0 + level) / 2.0 * 100.0]
-    lo_a, hi_a = np.nanpercentile(acc_b, q)
-    lo_b, hi_b = np.nanpercentile(ber_b, q)
+    if m < 2:
+        lo_a = hi_a = lo_b = hi_b = float("nan")
+    else:
+        rng = np.random.default_rng(seed)
+        draws = rng.integers(0, m, size=(int(n_boot), m))
+        weights = np.stack([np.bincount(d, minlength=m) for d in draws])
+        pooled = np.einsum("bs,sij->bij", weights, per_subject)
+        acc_b, ber_b = _acc_ber(pooled)
+        q = [(1.0 - level) / 2.0 * 100.0, (1.0 + level) / 2.0 * 100.0]
+        lo_a, hi_a = np.nanpercentile(acc_b, q)
+        lo_b, hi_b = np.nanpercentile(ber_b, q)
     return {
         "accuracy": float(acc),
         "accuracy_low": float(lo_a),

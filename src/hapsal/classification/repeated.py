@@ -171,7 +171,9 @@ def corrected_paired_ttest(diff: Sequence[float], test_train_ratio: float) -> di
     d = np.asarray(diff, dtype=float)
     k = d.size
     mean = float(d.mean()) if k else float("nan")
-    var = float(d.var(ddof=1)) if k > 1 else 0.0
+    # equal differences test on np.ptp, not on the variance: the rounded mean of ten equal
+    # values leaves a variance of ~1e-33, which would give t ~ 1e16 and "holds"
+    var = float(d.var(ddof=1)) if k > 1 and np.ptp(d) > 0 else 0.0
     if k < 2 or var <= 0.0:
         return {"mean_diff": mean, "t": float("nan"), "df": max(k - 1, 0),
                 "pvalue": float("nan")}

@@ -1,9 +1,11 @@
-"""``hapsal segment`` (Section 2.1.5), ``hapsal agreement`` and ``hapsal matched-sequences``."""
+"""``hapsal segment`` (Section 2.1.5), ``hapsal agreement``, ``hapsal
+agreement-by-resolution``, ``hapsal segmentation-readings`` and ``hapsal matched-sequences``."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hapsal.cli import (
     CliError,
@@ -14,6 +16,9 @@ from hapsal.cli import (
     _read_json,
     _section,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 
 def cmd_segment(args: argparse.Namespace) -> None:
@@ -98,6 +103,51 @@ def cmd_agreement(args: argparse.Namespace) -> None:
     write_provenance(args.out, inputs, {"classes": classes}, "agreement")
 
 
+def trial_groups(torque: list[str], twin_trials: pd.DataFrame, key: str,
+                 table_path: str) -> list[str]:
+    """The ``key`` column of ``twin_trials`` (:func:`hapsal.cli.twins.cmd_twin_trials`) for
+    each torque table, matched by the subject and trial of its ``.json`` sidecar."""
+    if key not in twin_trials.columns:
+        raise CliError(f"{table_path}: column {key!r} missing (found "
+                       f"{list(twin_trials.columns)}). Fix: rebuild it with `hapsal "
+                       "twin-trials`.")
+    by = {(str(s), str(t)): str(v) for s, t, v in
+          zip(twin_trials["subject"], twin_trials["trial"], twin_trials[key], strict=True)}
+    out = []
+    for t in torque:
+        meta = _read_json(Path(t).with_suffix(".json"))
+        ident = (str(meta.get("subject")), str(meta.get("trial")))
+        if ident not in by:
+            raise CliError(f"{table_path}: no row for subject {ident[0]} trial {ident[1]} "
+                           f"(of {t}). Fix: pass the twin-trials table of the same simulated "
+                           "trials (a recorded trial has no twin and no ground truth).")
+        out.append(by[ident])
+    return out
+
+
+def cmd_agreement_by_resolution(args: argparse.Namespace) -> None:
+    """pHHI segmentation agreement with the twin's truth per conflict resolution of the
+    twin (``twin.conflict_mode``; docs/segmentation_pHHI.md, "By conflict resolution")."""
+    import pandas as pd
+
+    from hapsal.config_models import ResolutionProbabilities
+    from hapsal.io.atomic import write_csv
+    from hapsal.report.provenance import write_provenance
+    from hapsal.segmentation.agreement import agreement, agreement_by_group
+
+    twin_trials = pd.read_csv(args.twin_trials)
+    groups = trial_groups(args.torque, twin_trials, "conflict_mode", args.twin_trials)
+    results = [agreement(pd.read_parquet(t, columns=["time"])["time"].to_numpy(),
+                         pd.read_csv(s), pd.read_csv(g), args.classes)
+               for t, s, g in zip(args.torque, args.segments, args.truth, strict=True)]
+    # the twin's resolutions in config order (twin_hhi.conflict.resolution_probabilities)
+    table = agreement_by_group(results, groups, ResolutionProbabilities.model_fields)
+    write_csv(table, args.out)
+    inputs = [args.twin_trials, *args.segments, *args.truth]
+    write_provenance(args.out, inputs, {"classes": args.classes, "group": "conflict_mode"},
+                     "agreement-by-resolution")
+
+
 def cmd_segmentation_readings(args: argparse.Namespace) -> None:
     """pHHI segmentation agreement with the twin's truth under each reading of 2.1.5."""
     import pandas as pd
@@ -170,6 +220,18 @@ def add_commands(sub) -> None:
     p.add_argument("--classes", nargs="+", required=True)
     p.add_argument("--out", required=True)
     p.set_defaults(func=cmd_agreement)
+
+    p = sub.add_parser("agreement-by-resolution",
+                       help="pHHI segmentation vs ground truth per twin conflict resolution")
+    p.add_argument("--torque", nargs="+", required=True, help="pHHI torque tables (+ .json)")
+    p.add_argument("--segments", nargs="+", required=True, help="their segments, same order")
+    p.add_argument("--truth", nargs="+", required=True, help="their .truth.csv, same order")
+    p.add_argument("--twin-trials", required=True,
+                   help="the twin-trials table of the same trials (`hapsal twin-trials`)")
+    p.add_argument("--classes", nargs="+", required=True)
+    p.add_argument("--out", required=True,
+                   help="CSV (columns: hapsal.segmentation.agreement.GROUP_COLUMNS)")
+    p.set_defaults(func=cmd_agreement_by_resolution)
 
     p = sub.add_parser("matched-sequences",
                        help="per pHHI trial: Table 2.1's sequence or the alternative matched")

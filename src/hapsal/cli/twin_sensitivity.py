@@ -58,14 +58,10 @@ def _design(args: argparse.Namespace) -> None:
 
 
 def _read_sidecars(paths: list[str]) -> dict[str, dict]:
-    out = {}
-    for p in paths:
-        try:
-            out[p] = json.loads(Path(p).read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise CliError(f"{p}: cannot read the trial sidecar ({exc}). Fix: re-simulate the "
-                           "variant's trial (`hapsal simulate-hhi`).") from None
-    return out
+    """The variant's raw trial sidecars by path (:func:`hapsal.cli.twins.read_sidecar_json`)."""
+    from hapsal.cli.twins import read_sidecar_json
+
+    return read_sidecar_json(paths)
 
 
 def _variant(args: argparse.Namespace) -> None:

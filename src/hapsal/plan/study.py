@@ -52,7 +52,10 @@ def forward_runs(forward_max: int, n_wpb: int) -> dict[int, str]:
 
     The first ``n_wpb`` MDI-ranked features are all of WPB, the set the ranking comes
     from: that subset is the WPB forest of the classification table itself (same rows, same
-    features), not fitted twice."""
+    features, same seed), not fitted twice. Only the column order differs, and a seeded
+    forest's draws follow the column order: a refit in MDI order is another draw of the
+    same forest (default run: 75.44 % instead of 74.96 %, 94.4 % of the predictions
+    equal; docs/speed.md, "Forests without waste")."""
     return {n: ("results/hhi/classification/WPB_rf" if n == n_wpb
                 else f"results/hhi/forward/{n}") for n in range(1, forward_max + 1)}
 

@@ -41,8 +41,9 @@ def robustness_targets(plan: Plan) -> list[str]:
 
 
 def chapter2_targets(plan: Plan) -> list[str]:
-    readings = (["results/tables/segmentation_readings_hhi.csv"] if plan.hhi_simulated
-                else [])
+    readings = (["results/tables/segmentation_readings_hhi.csv",
+                 "results/tables/segmentation_by_resolution_hhi.csv",
+                 "results/tables/twin_trials_hhi.csv"] if plan.hhi_simulated else [])
     return ["results/tables/segmentation_agreement_hhi.csv", *readings,
             "results/tables/classification_hhi.csv",
             *chapter2_figures(plan), *robustness_targets(plan)]
@@ -116,8 +117,9 @@ def paper_comparison_inputs(plan: Plan, files: dict[str, str],
                   "ci_hhi", "dataset_prov_hhi", "segmentation_agreement_hhi"]
         if plan.hhi_raw_subjects:  # rule matched_sequences_hhi (segmentation.smk)
             roles.append("matched_sequences_hhi")
-        if plan.hhi_simulated:  # rule segmentation_readings_hhi (twin truth)
-            roles.append("segmentation_readings_hhi")
+        if plan.hhi_simulated:  # rules segmentation_readings_hhi, ..._by_resolution_hhi
+            roles += ["segmentation_readings_hhi", "segmentation_by_resolution_hhi",
+                      "twin_trials_hhi"]
         if twin_sensitivity_run:
             roles.append("twin_sensitivity_claims_hhi")
         if plan.hhi_splits:

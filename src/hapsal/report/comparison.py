@@ -417,6 +417,40 @@ def robustness_section(inputs: Mapping[str, Path], rep: pd.DataFrame,
         lines += ["", f"Frame accuracy (non-pause) {sg['accuracy'].iloc[0]:.3f}, Cohen's κ "
                   f"{sg['kappa'].iloc[0]:.3f}."]
     lines += segmentation_readings_lines(inputs)
+    lines += segmentation_by_resolution_lines(inputs)
+    return lines
+
+
+def segmentation_by_resolution_lines(inputs: Mapping[str, Path]) -> list[str]:
+    """The configured segmentation's agreement per way the twin's conflicts ended (ours;
+    :func:`hapsal.segmentation.agreement.agreement_by_group` over ``twin.conflict_mode``),
+    and how many twin trials ran into the duration cap (``twin_trials_hhi``)."""
+    if "segmentation_by_resolution_hhi" not in inputs:
+        return []
+    br = _read(inputs, "segmentation_by_resolution_hhi")
+    lines = ["", "### By how the twin's conflicts ended (ours, twin only)", "",
+             "The protocol had the subject give way: \"they should aid him to complete the "
+             "task in case they felt conflicts\" (Section 2.1.3). The twin also ends conflicts "
+             "by a compromise or by the experimenter's hold weakening, assumptions of its "
+             "own (`twin_hhi.conflict.resolution_probabilities`). The configured "
+             "segmentation per resolution (`results/tables/"
+             "segmentation_by_resolution_hhi.csv`; `all` is the table above):", "",
+             "| resolution | trials | recall CT | recall CR | κ | share of truth CT | "
+             "share of missed CT |", "|---|---|---|---|---|---|---|"]
+    for group, g in br.groupby("group", sort=False):
+        by = g.set_index("class")
+
+        def cell(c: str, col: str, by=by) -> str:
+            return f"{by.loc[c, col]:.3f}" if c in by.index else "n/a"
+
+        lines.append(f"| {group} | {int(g['trials'].iloc[0])} | {cell('CT', 'recall')} | "
+                     f"{cell('CR', 'recall')} | {g['kappa'].iloc[0]:.3f} | "
+                     f"{cell('CT', 'share_of_truth')} | {cell('CT', 'share_of_misses')} |")
+    if "twin_trials_hhi" in inputs:
+        tt = _read(inputs, "twin_trials_hhi")
+        capped = int((tt["ended"] == "cap").sum())
+        lines += ["", f"{capped} of {len(tt)} simulated trials ran into the duration cap "
+                  "(`results/tables/twin_trials_hhi.csv`, column `ended`)."]
     return lines
 
 

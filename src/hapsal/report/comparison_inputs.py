@@ -28,6 +28,9 @@ INPUTS: dict[str, str] = {
     "segmentation_agreement_hhi": "optional: segmentation vs ground truth",
     "segmentation_readings_hhi": "optional: segmentation vs ground truth under each reading "
                                  "of the conflict direction (ours)",
+    "segmentation_by_resolution_hhi": "optional: segmentation vs ground truth per way the "
+                                      "twin's conflicts ended (ours)",
+    "twin_trials_hhi": "optional: how each simulated trial ended (ours)",
     "matched_sequences_hhi": "optional: per trial, Table 2.1's sequence or the alternative",
     "twin_sensitivity_claims_hhi": "optional: claims over the twin variants of the last "
                                    "twin_sensitivity run (its claims summary)",

@@ -12,7 +12,8 @@ base (``label_samples``; ``""`` = pause) and compared sample by sample:
   (``sklearn.metrics.cohen_kappa_score``).
 
 ``agreement_table`` pools the per-trial confusion matrices (sums of frame counts), so pooled
-recall/precision/kappa equal those of the concatenated frames.
+recall/precision/kappa equal those of the concatenated frames; ``agreement_by_group`` pools
+them per group of trials (e.g. by how the twin's conflicts ended).
 """
 
 from __future__ import annotations
@@ -136,3 +137,51 @@ def agreement_of_trials(
              len(per_trial), sum(r["n_frames"] for r in per_trial),
              table["accuracy"].iloc[0], table["kappa"].iloc[0])
     return table
+
+
+#: Columns of :func:`agreement_by_group` (docs/data_formats.md, "Segmentation agreement by
+#: conflict resolution").
+GROUP_COLUMNS = ["group", "trials", "class", "n_truth", "n_auto", "n_both", "recall",
+                 "precision", "accuracy", "kappa", "share_of_truth", "share_of_misses"]
+#: The ``group`` of the pooled rows over every trial.
+ALL_TRIALS = "all"
+
+
+def agreement_by_group(results: list[dict], groups: list[str],
+                       order: Iterable[str] = ()) -> pd.DataFrame:
+    """Agreement pooled per group of trials, and over all of them (``group`` ``all``, last).
+
+    ``results`` are per-trial :func:`agreement` results, ``groups`` their group labels in
+    the same order. Each group's rows are :func:`agreement_table` of its trials plus
+    ``trials`` (how many), ``share_of_truth`` (the group's share of the truth frames of the
+    class over all trials) and ``share_of_misses`` (its share of the truth frames of the
+    class that the automatic segmentation labelled otherwise). Groups: those of ``order``
+    that occur, in that order, then the others sorted by name; columns
+    :data:`GROUP_COLUMNS`.
+    """
+    if len(results) != len(groups):
+        raise ValueError(f"agreement_by_group: {len(results)} trial result(s) for "
+                         f"{len(groups)} group label(s); give one label per trial")
+    if ALL_TRIALS in map(str, groups):
+        raise ValueError(f"agreement_by_group: a group is named {ALL_TRIALS!r}, the name of "
+                         "the pooled rows; rename it")
+    total = agreement_table(results)
+    truth_all = total.set_index("class")["n_truth"]
+    miss_all = truth_all - total.set_index("class")["n_both"]
+    parts = []
+    present = set(map(str, groups))
+    first = [g for g in dict.fromkeys(map(str, order)) if g in present]
+    names = first + sorted(present - set(first))
+    for name in [*names, ALL_TRIALS]:
+        members = (results if name == ALL_TRIALS else
+                   [r for r, g in zip(results, groups, strict=True) if str(g) == name])
+        t = total.copy() if name == ALL_TRIALS else agreement_table(members)
+        by = t["class"]
+        miss = t["n_truth"] - t["n_both"]
+        # a class with no truth (or no miss) frame over all trials has no share to give
+        t["share_of_truth"] = (t["n_truth"] / by.map(truth_all).replace(0, np.nan)).to_numpy()
+        t["share_of_misses"] = (miss / by.map(miss_all).replace(0, np.nan)).to_numpy()
+        t.insert(0, "trials", len(members))
+        t.insert(0, "group", name)
+        parts.append(t)
+    return pd.concat(parts, ignore_index=True)[GROUP_COLUMNS]
