@@ -226,3 +226,21 @@ def test_agreement_by_resolution_names_a_trial_missing_from_the_twin_trials(tmp_
     assert not out.exists()
     err = capsys.readouterr().err
     assert err.startswith(f"hapsal: error: {table}: no row for subject S01 trial T02 (of ")
+
+
+def test_agreement_rejects_segments_of_another_trial(tmp_path, capsys):
+    # a shifted --segments list would compare T01's truth with T02's segments silently
+    args, _ = _by_resolution_files(tmp_path, {"T01": "compromise", "T02": "compromise"})
+    i, j = args.index("--segments") + 1, args.index("--truth")
+    args[i:j] = args[i:j][::-1]
+    for cmd in ("agreement", "agreement-by-resolution"):
+        call = [cmd, *args] if cmd == "agreement-by-resolution" else [
+            cmd, *[a for k, a in enumerate(args) if k < args.index("--twin-trials")
+                   or k > args.index("--twin-trials") + 1]]
+        out = tmp_path / f"{cmd}.csv"
+        with pytest.raises(SystemExit):
+            main([*call, "--out", str(out)])
+        assert not out.exists()
+        err = capsys.readouterr().err
+        assert err.startswith(f"hapsal: error: {args[i]}: --segments names trial T02 of T02, "
+                              f"but its torque table {args[1]} is trial T01 of T01. Fix: ")

@@ -82,10 +82,36 @@ def _annotations_by_trial(paths: list[str]) -> dict[str, Path]:
     return out
 
 
+def _trial_of(path: str, suffix: str) -> tuple[str, str]:
+    """(subject folder, trial) of a per-trial file ``<subject>/<trial><suffix>``."""
+    p = Path(path)
+    return p.parent.name, p.name.removesuffix(suffix)
+
+
+def check_same_trials(torque: list[str], segments: list[str], truth: list[str]) -> None:
+    """The agreement's three file lists must name the same trials in the same order
+    (``<subject>/<trial>.parquet``, ``.csv``, ``.truth.csv``): a shifted list would compare
+    one trial's segments with another's truth without any error."""
+    if not len(torque) == len(segments) == len(truth):
+        raise CliError(f"--torque, --segments and --truth: {len(torque)}, {len(segments)} "
+                       f"and {len(truth)} file(s). Fix: pass one of each per trial.")
+    for t, s, g in zip(torque, segments, truth, strict=True):
+        want = _trial_of(t, ".parquet")
+        got = {"--segments": (_trial_of(s, ".csv"), s),
+               "--truth": (_trial_of(g, ".truth.csv"), g)}
+        for flag, (trial, path) in got.items():
+            if trial != want:
+                raise CliError(f"{path}: {flag} names trial {trial[1]} of {trial[0]}, but "
+                               f"its torque table {t} is trial {want[1]} of {want[0]}. Fix: "
+                               "pass the three lists in the same trial order "
+                               "(<subject>/<trial>.parquet, .csv, .truth.csv).")
+
+
 def cmd_agreement(args: argparse.Namespace) -> None:
     """Frame-wise agreement of the automatic segmentation with the twin's ground truth."""
     import pandas as pd
 
+    check_same_trials(args.torque, args.segments, args.truth)
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
     from hapsal.segmentation.agreement import agreement_of_trials
@@ -135,6 +161,7 @@ def cmd_agreement_by_resolution(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
     from hapsal.segmentation.agreement import agreement, agreement_by_group
 
+    check_same_trials(args.torque, args.segments, args.truth)
     twin_trials = pd.read_csv(args.twin_trials)
     groups = trial_groups(args.torque, twin_trials, "conflict_mode", args.twin_trials)
     results = [agreement(pd.read_parquet(t, columns=["time"])["time"].to_numpy(),
