@@ -114,3 +114,11 @@ io:
       policy: error
       window_s: 4.0      # median tilt over the first 4 s (1 s before the start beep)
       max_deg: 10.0      # a table and a marker/IMU calibration are level to a few degrees
+    carry_tilt:          # pHHI: the object is carried level, turned about the vertical only
+      # Table 2.1's rotations are R_x, the yaw about the vertical object x-axis, so yaw never
+      # tilts. A quaternion read in the wrong component order can pass rest_tilt (the
+      # identity read scalar-last is a 180-deg turn about the vertical) and then reads every
+      # yaw as a tilt (measured: a 105-deg yaw trial became a 97-deg tilt).
+      policy: error
+      max_deg: 60.0      # the twins tilt at most 23 deg (lifts, conflicts); a misread yaw ~90
+      percentile: 99.0   # of the trial's samples: a few marker glitches do not count

@@ -258,6 +258,12 @@ class RestTiltCheck(Closed):
     max_deg: Annotated[float, Field(gt=0, le=180)] | MISSING = MISSING
 
 
+class CarryTiltCheck(Closed):
+    policy: Policy | MISSING = MISSING
+    max_deg: Annotated[float, Field(gt=0, le=180)] | MISSING = MISSING
+    percentile: Annotated[float, Field(gt=0, le=100)] | MISSING = MISSING
+
+
 class Checks(Closed):
     """Plausibility checks (hapsal.io.plausibility): error, warn or off each."""
 
@@ -267,6 +273,7 @@ class Checks(Closed):
     range: RangeCheck | MISSING = MISSING
     saturation: SaturationCheck | MISSING = MISSING
     rest_tilt: RestTiltCheck | MISSING = MISSING
+    carry_tilt: CarryTiltCheck | MISSING = MISSING
 
 
 class Io(Closed):

@@ -241,10 +241,60 @@ def test_quaternion_columns_in_the_wrong_order_trip_the_rest_tilt(tmp_path):
     right = {"format": "quaternion_xyzw", "columns": ["qx", "qy", "qz", "qw"]}
     raw, out, proc = _run(tmp_path, df, orientation=right)
     assert proc.returncode == 0, proc.stderr
-    # ... and the check is switchable like the others
-    raw, out, proc = _run(tmp_path / "off", df, _io(rest_tilt={"policy": "off"}),
+    # ... and the check is switchable like the others (the carry tilt sees it too)
+    raw, out, proc = _run(tmp_path / "off", df, _io(rest_tilt={"policy": "off"},
+                                                    carry_tilt={"policy": "off"}),
                           orientation=wrong)
     assert proc.returncode == 0, proc.stderr
+
+
+def _yawing_quaternion_export() -> pd.DataFrame:
+    """``trial_frame`` resting level for 4 s, then yawing by 1.8 rad (103 deg) about the
+    vertical object x-axis; the pose written scalar first as qw, qx, qy, qz."""
+    from scipy.spatial.transform import Rotation
+
+    df = trial_frame()
+    t = df["time"].to_numpy()
+    yaw = 1.8 * np.clip(t - 4.0, 0.0, 1.0)
+    q = Rotation.from_euler("XYZ", np.c_[yaw, 0 * yaw, 0 * yaw]).as_quat()  # x, y, z, w
+    df = df.drop(columns=["rot_x", "rot_y", "rot_z"])
+    for i, name in enumerate(["qx", "qy", "qz", "qw"]):
+        df[name] = q[:, i]
+    return df
+
+
+def test_a_scalar_first_quaternion_read_scalar_last_trips_the_carry_tilt(tmp_path):
+    # At rest the misread identity is a 180-deg turn about the vertical: no tilt, so the
+    # rest check passes; every yaw then reads as a tilt of the same angle (103 deg here).
+    df = _yawing_quaternion_export()
+    wrong = {"format": "quaternion_xyzw", "columns": ["qw", "qx", "qy", "qz"]}
+    raw, out, proc = _run(tmp_path, df, orientation=wrong)
+    assert_one_line_error(
+        proc, f"{raw}: orientation quaternion_xyzw ['qw', 'qx', 'qy', 'qz']: the object "
+        "tilts by 103 deg from level during the trial (the 99th percentile; allowed 60 deg): "
+        "the task turns it about the vertical only, so a yaw is being read as a tilt. Fix: "
+        "check the quaternion component order")
+    assert_no_output(out)
+    right = {"format": "quaternion_wxyz", "columns": ["qw", "qx", "qy", "qz"]}
+    raw, out, proc = _run(tmp_path / "right", df, orientation=right)
+    assert proc.returncode == 0, proc.stderr  # the 103-deg yaw is no tilt
+    raw, out, proc = _run(tmp_path / "off", df, _io(carry_tilt={"policy": "off"}),
+                          orientation=wrong)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_carry_tilt_takes_a_percentile_so_a_few_glitches_do_not_count():
+    t = np.arange(0, 10.0, 0.01)  # 1,000 samples
+    level = pd.DataFrame({"time": t, "rot_x": np.linspace(0, 2.0, t.size), "rot_y": 0.0,
+                          "rot_z": 0.0})
+    assert plausibility.check_carry_tilt(level, 60.0, 99.0, None) is None  # yaw only
+    glitch = level.assign(rot_z=np.where(np.arange(t.size) < 5, np.pi / 2, 0.0))
+    assert plausibility.check_carry_tilt(glitch, 60.0, 99.0, None) is None  # 0.5 %
+    field, problem, fix = plausibility.check_carry_tilt(glitch, 60.0, 99.7, None)
+    assert field == "orientation euler_xyz ['rot_x', 'rot_y', 'rot_z']"
+    assert problem.startswith("the object tilts by 90 deg from level during the trial")
+    assert fix.endswith("or set io.checks.carry_tilt.policy: off if the object was really "
+                        "tilted")
 
 
 def test_rest_tilt_measures_rotation_about_the_horizontal_axes_only():

@@ -16,7 +16,12 @@ warnings, which the torque stage writes into its sidecar and log; ``off``: skip)
 * rest tilt (pHHI): the object lies level on the table between the grasp and the start
   beep (Sec. 2.1.4), so its median tilt (angle of the object x-axis from the vertical
   world X) over the first ``window_s`` must stay below ``max_deg`` -- a quaternion read in
-  the wrong component order or Euler angles of another convention tilt it by ~90-180 deg.
+  the wrong component order or Euler angles of another convention tilt it by ~90-180 deg,
+* carry tilt (pHHI): the task rotates the object about the vertical only (Table 2.1's
+  R_x), so its tilt stays below ``max_deg`` on all but ``100 - percentile`` % of the
+  samples. A quaternion of the wrong component order can pass the rest check (the identity
+  read scalar-last is a 180-deg turn *about the vertical*, no tilt) and then turns every
+  yaw into a tilt.
 """
 
 from __future__ import annotations
@@ -45,6 +50,7 @@ __all__ = [
     "CHECK_POLICIES",
     "DEFAULT_CHECKS",
     "check_min_duration",
+    "check_carry_tilt",
     "check_range",
     "check_rest_tilt",
     "check_sample_rate_range",
@@ -68,6 +74,7 @@ DEFAULT_CHECKS: dict[str, Any] = {
     "range": {"policy": "error"},
     "saturation": {"policy": "warn", "min_samples": 5, "fraction": 0.9},
     "rest_tilt": {"policy": "error", "window_s": 4.0, "max_deg": 10.0},
+    "carry_tilt": {"policy": "error", "max_deg": 60.0, "percentile": 99.0},
 }
 
 
@@ -231,6 +238,45 @@ def check_saturation(values: np.ndarray, col: str, limit: float, time: np.ndarra
             "io.checks.saturation.policy: warn")
 
 
+def tilt_deg(frame: pd.DataFrame) -> np.ndarray:
+    """Tilt (deg) of the object per sample of a canonical frame: the angle between the
+    object x-axis and the vertical world X. With ``R = Rx(rot_x) Ry(rot_y) Rz(rot_z)``
+    (docs/data_formats.md), ``R[0, 0] = cos(rot_y) cos(rot_z)``: the yaw ``rot_x`` (a
+    rotation about the vertical) does not tilt."""
+    c = (np.cos(frame["rot_y"].to_numpy(dtype=np.float64))
+         * np.cos(frame["rot_z"].to_numpy(dtype=np.float64)))
+    return np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def _orientation_fix(orientation: Mapping[str, Any] | None) -> tuple[str, str]:
+    """(the orientation setting a tilt error names, the fix it proposes)."""
+    orientation = orientation or {}
+    fmt = orientation.get("format", "euler_xyz")
+    cols = list(orientation.get("columns") or ("rot_x", "rot_y", "rot_z"))
+    return (f"orientation {fmt} {cols}",
+            "check the quaternion component order (quaternion_wxyz: scalar first, "
+            "quaternion_xyzw: scalar last) or the Euler convention (intrinsic x-y-z, rot_x = "
+            "yaw about the vertical object x-axis) and the columns' order in orientation."
+            "columns")
+
+
+def check_carry_tilt(frame: pd.DataFrame, max_deg: float, percentile: float,
+                     orientation: Mapping[str, Any] | None) -> Problem:
+    """pHHI: the object is carried level and rotated about the vertical only (Table 2.1),
+    so the ``percentile`` of its tilt over the trial must not exceed ``max_deg`` (a few
+    glitching samples of a marker system do not count)."""
+    tilt = float(np.nanpercentile(tilt_deg(frame), percentile))
+    if tilt <= max_deg:
+        return None
+    field, fix = _orientation_fix(orientation)
+    return (field,
+            f"the object tilts by {tilt:.3g} deg from level during the trial (the "
+            f"{percentile:g}th percentile; allowed {max_deg:g} deg): the task turns it about "
+            "the vertical only, so a yaw is being read as a tilt",
+            f"{fix}; or set io.checks.carry_tilt.policy: off if the object was really "
+            "tilted")
+
+
 def rest_tilt_deg(frame: pd.DataFrame, window_s: float) -> float:
     """Median tilt (deg) of the object over the first ``window_s`` s of a canonical frame.
 
@@ -252,17 +298,12 @@ def check_rest_tilt(frame: pd.DataFrame, window_s: float, max_deg: float,
     tilt = rest_tilt_deg(frame, window_s)
     if tilt <= max_deg:
         return None
-    orientation = orientation or {}
-    fmt = orientation.get("format", "euler_xyz")
-    cols = list(orientation.get("columns") or ("rot_x", "rot_y", "rot_z"))
-    return (f"orientation {fmt} {cols}",
+    field, fix = _orientation_fix(orientation)
+    return (field,
             f"the object is tilted by {tilt:.3g} deg from level (median over the first "
             f"{window_s:g} s, while it rests on the table before the start beep; allowed "
             f"{max_deg:g} deg)",
-            "check the quaternion component order (quaternion_wxyz: scalar first, "
-            "quaternion_xyzw: scalar last) or the Euler convention (intrinsic x-y-z, rot_x = "
-            "yaw about the vertical object x-axis) and the columns' order in orientation."
-            "columns; or set io.checks.rest_tilt.policy: off if the object did not start "
+            f"{fix}; or set io.checks.rest_tilt.policy: off if the object did not start "
             "level")
 
 
@@ -304,6 +345,10 @@ def run_checks(
         rt = merged["rest_tilt"]
         apply("rest_tilt", check_rest_tilt(frame, float(rt["window_s"]), float(rt["max_deg"]),
                                            meta.get("orientation")))
+    if on["carry_tilt"] and study == "hhi":
+        ct = merged["carry_tilt"]
+        apply("carry_tilt", check_carry_tilt(frame, float(ct["max_deg"]),
+                                             float(ct["percentile"]), meta.get("orientation")))
     if on["range"] or on["saturation"]:
         sensors = meta.get("sensors") or {}
         sat = merged["saturation"]

@@ -1,10 +1,30 @@
 # GENERATED from src/hapsal/config_models.py (Io) -- do not edit.
 # Regenerate: hapsal config schemas --write   (check: hapsal config schemas --check)
 $defs:
+  CarryTiltCheck:
+    additionalProperties: false
+    properties:
+      max_deg:
+        exclusiveMinimum: 0
+        maximum: 180
+        type: number
+      percentile:
+        exclusiveMinimum: 0
+        maximum: 100
+        type: number
+      policy:
+        enum:
+        - error
+        - warn
+        - 'off'
+        type: string
+    type: object
   Checks:
     additionalProperties: false
     description: 'Plausibility checks (hapsal.io.plausibility): error, warn or off each.'
     properties:
+      carry_tilt:
+        $ref: '#/$defs/CarryTiltCheck'
       min_duration:
         $ref: '#/$defs/MinDurationCheck'
       range:
