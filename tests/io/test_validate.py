@@ -37,3 +37,21 @@ def test_validate_trial_rejects_unconverted_units(tmp_path):
     meta["units"]["pos_x"] = "m"
     out = validate.validate_trial(df, meta, "hhi", "trial.parquet")
     np.testing.assert_array_equal(out.to_numpy(), df.to_numpy())
+
+
+def test_a_gap_error_names_the_file_column_and_where_to_set_the_policy():
+    # a recorded subject's mapped column: the error names the file's own column name and
+    # the subject's import.yaml, where its gap policy can be set
+    from hapsal.io.validate import apply_gap_policy
+
+    df = pd.DataFrame({"time": np.arange(6) * 0.01, "S_Fz": [0, 1, np.nan, 3, 4, 5.0]})
+    where = "gap_policy in the subject's import.yaml (or io.gap_policy for every subject)"
+    with pytest.raises(HapsalInputError) as err:
+        apply_gap_policy(df, ["S_Fz"], "rec/T01.csv", source_names={"S_Fz": "fb_z"},
+                         policy_where=where)
+    msg = str(err.value)
+    assert msg.startswith("rec/T01.csv: column S_Fz (file column fb_z): row 2: ")
+    assert f"set {where}: interpolate" in msg
+    # an unmapped column keeps its one name
+    with pytest.raises(HapsalInputError, match=r"^rec/T01.csv: column S_Fz: row 2: "):
+        apply_gap_policy(df, ["S_Fz"], "rec/T01.csv")

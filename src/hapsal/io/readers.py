@@ -739,7 +739,11 @@ def load_trial(path: Path, study: str, io_cfg: Io,
     # section, so a missing one is a ConfigError naming it, not a code default (issue 24).
     policy, max_gap = io_cfg.gap_policy, io_cfg.max_gap_samples
     tol = float(io_cfg.rate_tolerance)
-    frame = _validate.validate_trial(converted, out_meta, study, path, policy, max_gap, tol)
+    # a recorded subject's import.yaml may set its own gap policy (importspec)
+    where = ("gap_policy in the subject's import.yaml (or io.gap_policy for every subject)"
+             if subj else "io.gap_policy")
+    frame = _validate.validate_trial(converted, out_meta, study, path, policy, max_gap, tol,
+                                     column_map, where)
     out_meta["interpolated_gaps"] = (_nonfinite_gaps(converted[channels], path)
                                      if policy == "interpolate" else [])
     out_meta["warnings"] = plausibility.run_checks(

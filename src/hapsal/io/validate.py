@@ -217,14 +217,25 @@ def apply_gap_policy(
     path: PathLike,
     gap_policy: str = "error",
     max_gap_samples: int = 5,
+    source_names: Mapping[str, str] | None = None,
+    policy_where: str = "io.gap_policy",
 ) -> pd.DataFrame:
     """Enforce finite values in ``columns`` (``io.gap_policy``).
 
     ``"error"``: the earliest run of NaN/inf (column, first row, run length) is reported.
     ``"interpolate"``: interior runs of at most ``max_gap_samples`` samples are filled by
     linear interpolation in ``time``; a longer run or one touching the first/last sample
-    is an error. Returns a new frame; ``df`` is not modified.
+    is an error. Returns a new frame; ``df`` is not modified. ``source_names`` (canonical
+    -> the file's column, ``io.column_map``) lets an error name the column as the file has
+    it; ``policy_where`` is where the fix says to set the policy (a recorded subject's
+    ``import.yaml`` can set it for that subject).
     """
+    names = dict(source_names or {})
+
+    def label(col: str) -> str:
+        rec = names.get(col, col)
+        return f"column {col}" if rec == col else f"column {col} (file column {rec})"
+
     if gap_policy not in GAP_POLICIES:
         raise input_error(
             None,
@@ -260,7 +271,7 @@ def apply_gap_policy(
                 )
                 raise input_error(
                     path,
-                    f"column {col}: row {s}",
+                    f"{label(col)}: row {s}",
                     f"{_run_description(v, s, ln)} at time {float(t[s])!r} s; the gap {where}",
                     "re-export the samples, or raise io.max_gap_samples if bridging "
                     "this gap by linear interpolation is acceptable",
@@ -278,10 +289,10 @@ def apply_gap_policy(
         v = out[col].to_numpy(dtype=np.float64)
         raise input_error(
             path,
-            f"column {col}: row {s}",
+            f"{label(col)}: row {s}",
             f"{_run_description(v, s, ln)} at time {float(t[s])!r} s "
             f"(non-finite values in {len(affected)} column(s): {affected})",
-            "re-export the samples, or set io.gap_policy: interpolate to bridge gaps of up "
+            f"re-export the samples, or set {policy_where}: interpolate to bridge gaps of up "
             f"to io.max_gap_samples (= {max_gap}) samples linearly",
         )
     return out
@@ -295,6 +306,8 @@ def validate_trial(
     gap_policy: str = "error",
     max_gap_samples: int = 5,
     rate_tolerance: float = 0.01,
+    source_names: Mapping[str, str] | None = None,
+    policy_where: str = "io.gap_policy",
 ) -> pd.DataFrame:
     """Validate a canonical-named trial and return it as float64 in canonical column order.
 
@@ -312,4 +325,5 @@ def validate_trial(
     check_sample_rate(t, meta.get("sample_rate_hz"), path, rate_tolerance,
                       meta.get("declared_in"))
     channels = [c for c in required_columns(study) if c != "time"]
-    return apply_gap_policy(out, channels, path, gap_policy, max_gap_samples)
+    return apply_gap_policy(out, channels, path, gap_policy, max_gap_samples, source_names,
+                            policy_where)
