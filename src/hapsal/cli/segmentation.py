@@ -107,20 +107,25 @@ def check_same_trials(torque: list[str], segments: list[str], truth: list[str]) 
                                "(<subject>/<trial>.parquet, .csv, .truth.csv).")
 
 
-def cmd_agreement(args: argparse.Namespace) -> None:
-    """Frame-wise agreement of the automatic segmentation with the twin's ground truth."""
+def agreement_trials(args: argparse.Namespace):
+    """(time, segments, truth, name) of each trial of ``--torque --segments --truth``, read
+    one at a time, after :func:`check_same_trials`."""
     import pandas as pd
 
     check_same_trials(args.torque, args.segments, args.truth)
+    return ((pd.read_parquet(t, columns=["time"])["time"].to_numpy(), pd.read_csv(s),
+             pd.read_csv(g), s)
+            for t, s, g in zip(args.torque, args.segments, args.truth, strict=True))
+
+
+def cmd_agreement(args: argparse.Namespace) -> None:
+    """Frame-wise agreement of the automatic segmentation with the twin's ground truth."""
     from hapsal.io.atomic import write_csv
     from hapsal.report.provenance import write_provenance
     from hapsal.segmentation.agreement import agreement_of_trials
 
     classes = args.classes
-    trials = ((pd.read_parquet(t, columns=["time"])["time"].to_numpy(), pd.read_csv(s),
-               pd.read_csv(g), s)
-              for t, s, g in zip(args.torque, args.segments, args.truth, strict=True))
-    table = agreement_of_trials(trials, classes)
+    table = agreement_of_trials(agreement_trials(args), classes)
     inputs = [p for s, g in zip(args.segments, args.truth, strict=True) for p in (s, g)]
     write_csv(table, args.out)
     from hapsal.report.summarize import to_markdown
@@ -161,12 +166,10 @@ def cmd_agreement_by_resolution(args: argparse.Namespace) -> None:
     from hapsal.report.provenance import write_provenance
     from hapsal.segmentation.agreement import agreement, agreement_by_group
 
-    check_same_trials(args.torque, args.segments, args.truth)
+    trials = agreement_trials(args)  # checks the three lists before anything is read
     twin_trials = pd.read_csv(args.twin_trials)
     groups = trial_groups(args.torque, twin_trials, "conflict_mode", args.twin_trials)
-    results = [agreement(pd.read_parquet(t, columns=["time"])["time"].to_numpy(),
-                         pd.read_csv(s), pd.read_csv(g), args.classes)
-               for t, s, g in zip(args.torque, args.segments, args.truth, strict=True)]
+    results = [agreement(time, seg, truth, args.classes) for time, seg, truth, _ in trials]
     # the twin's resolutions in config order (twin_hhi.conflict.resolution_probabilities)
     table = agreement_by_group(results, groups, ResolutionProbabilities.model_fields)
     write_csv(table, args.out)

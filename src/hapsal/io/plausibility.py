@@ -243,8 +243,16 @@ def tilt_deg(frame: pd.DataFrame) -> np.ndarray:
     object x-axis and the vertical world X. With ``R = Rx(rot_x) Ry(rot_y) Rz(rot_z)``
     (docs/data_formats.md), ``R[0, 0] = cos(rot_y) cos(rot_z)``: the yaw ``rot_x`` (a
     rotation about the vertical) does not tilt."""
-    c = (np.cos(frame["rot_y"].to_numpy(dtype=np.float64))
-         * np.cos(frame["rot_z"].to_numpy(dtype=np.float64)))
+    return _deg_of_cos(_cos_tilt(frame))
+
+
+def _cos_tilt(frame: pd.DataFrame) -> np.ndarray:
+    """cos of the tilt per sample, ``R[0, 0] = cos(rot_y) cos(rot_z)`` (:func:`tilt_deg`)."""
+    return (np.cos(frame["rot_y"].to_numpy(dtype=np.float64))
+            * np.cos(frame["rot_z"].to_numpy(dtype=np.float64)))
+
+
+def _deg_of_cos(c):
     return np.degrees(np.arccos(np.clip(c, -1.0, 1.0)))
 
 
@@ -286,9 +294,7 @@ def rest_tilt_deg(frame: pd.DataFrame, window_s: float) -> float:
     """
     t = frame["time"].to_numpy(dtype=np.float64)
     rest = t <= t[0] + window_s
-    c = (np.cos(frame["rot_y"].to_numpy(dtype=np.float64)[rest])
-         * np.cos(frame["rot_z"].to_numpy(dtype=np.float64)[rest]))
-    return float(np.degrees(np.arccos(np.clip(np.nanmedian(c), -1.0, 1.0))))
+    return float(_deg_of_cos(np.nanmedian(_cos_tilt(frame)[rest])))
 
 
 def check_rest_tilt(frame: pd.DataFrame, window_s: float, max_deg: float,
