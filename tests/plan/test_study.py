@@ -149,6 +149,33 @@ def test_phri_plans_name_trials_and_the_online_trials(tmp_path):
     assert plan.study_subjects == {"hhi": [], "hri": ["RT01"]}
 
 
+def test_stage_folders_stand_for_their_files_and_recorded_files_for_themselves(tmp_path):
+    """Plan.stage_dirs: the folders one job writes as a whole (the twins' raw and
+    validation trials, every subject's torque and segment tables); stage_inputs replaces
+    a file inside one by its folder, once and in order, and keeps every other file."""
+    folder = tmp_path / "R1"
+    folder.mkdir()
+    for t in ("T01", "T02"):
+        (folder / f"{t}.parquet").write_text("x")
+    plan = plan_of(tmp_path, TWO_DYADS[:1] + PHRI + [f"R1\thhi\tmain\trecorded\t\t{folder}"])
+    assert plan.stage_dirs == {
+        "raw/hhi/S01", "raw/hri/RT01", "results/hri/validation/RV01",
+        "results/hhi/torque/S01", "results/hhi/segments/S01",
+        "results/hhi/torque/R1", "results/hhi/segments/R1",  # recorded: results only
+        "results/hri/torque/RT01", "results/hri/segments/RT01",
+        "results/hri/torque/RV01"}  # validation trials have torque, no segments
+    recorded = [plan.raw_trial("hhi", "R1", t) for t in ("T01", "T02")]
+    files = [plan.raw_trial("hhi", "S01", t) for t in ("T01", "T02")] + recorded
+    assert plan.stage_inputs(files) == ["raw/hhi/S01", *recorded]
+    assert plan.stage_inputs(plan.study_files(
+        "results/{study}/segments/{subject}/{trial}.csv", "hhi") + ["x/y.csv"]) == [
+        "results/hhi/segments/S01", "results/hhi/segments/R1", "x/y.csv"]
+    # a file beside (not inside) a subject's folder is its own input
+    assert plan.stage_inputs(["results/hhi/segments/matched_sequences.csv"]) == [
+        "results/hhi/segments/matched_sequences.csv"]
+    assert plan.stage_inputs([]) == []
+
+
 @pytest.mark.parametrize("k", [0])
 def test_no_repeated_splits_when_k_is_zero(tmp_path, k):
     cfg = tiny_config()

@@ -16,7 +16,6 @@ from hapsal.plan.targets import (
     glance_inputs,
     paper_comparison_inputs,
     role_args,
-    sim_outputs,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -35,8 +34,7 @@ REPORT = ["results/paper_comparison.md", "results/at_a_glance.md", "results/MANI
 
 def test_two_dyads_give_exactly_these_targets(tmp_path):
     plan = plan_of(tmp_path, TWO_DYADS)
-    torque = [f"results/hhi/torque/{s}/{t}.parquet" for s in ("S01", "S02")
-              for t in ("T01", "T02")]
+    torque = ["results/hhi/torque/S01", "results/hhi/torque/S02"]  # per-subject folders
     assert all_targets(plan) == torque + CH2 + REPORT
     assert all_targets(plan, report=False) == torque + CH2
 
@@ -54,8 +52,7 @@ def test_stages_switch_chapters_off(tmp_path):
     cfg = tiny_config()
     cfg["stages"] = {"chapter2": False, "report": False}
     plan = plan_of(tmp_path, TWO_DYADS, cfg)
-    assert all_targets(plan) == [f"results/hhi/torque/{s}/{t}.parquet"
-                                 for s in ("S01", "S02") for t in ("T01", "T02")]
+    assert all_targets(plan) == ["results/hhi/torque/S01", "results/hhi/torque/S02"]
 
 
 def test_paper_comparison_roles_follow_the_chapters(tmp_path):
@@ -81,12 +78,9 @@ def test_glance_inputs_take_the_reference_and_the_provenance(tmp_path):
     assert "classification_hhi" not in got and "tukey_hri" in got
 
 
-def test_role_args_and_sim_outputs():
+def test_role_args():
     assert role_args({"a": "x.csv", "reference": "r.yaml"}, "reference") == "--input a=x.csv"
     assert role_args({}) == ""
-    assert sim_outputs(["T01"], "raw/hri") == {"parquet": ["raw/hri/{subject}/T01.parquet"],
-                                               "sidecar": ["raw/hri/{subject}/T01.json"],
-                                               "truth": ["raw/hri/{subject}/T01.truth.csv"]}
 
 
 def test_declared_outputs_share_one_regex_per_folder():
@@ -97,3 +91,13 @@ def test_declared_outputs_share_one_regex_per_folder():
                               ("s", ["results/u/x\\.md$"])])
     assert table == [["results/t/(?:a|b)(?:\\.csv)$", "r"], ["results/u/x\\.md$", "s"]]
     assert re.fullmatch(table[0][0], "results/t/b.csv")
+
+
+def test_a_directory_output_declares_every_file_below_it():
+    table = declared_outputs([("r", ["results/t/a\\.csv$"])],
+                             [("torque", ["results/hhi/torque/(?P<subject>S01|S02)$"])])
+    assert table[0] == ["results/hhi/torque/(?P<subject>S01|S02)/.+$", "torque"]
+    rule_of = [next((rule for rx, rule in table if re.fullmatch(rx, f)), None) for f in (
+        "results/hhi/torque/S01/T01.parquet", "results/hhi/torque/S02/T12.parquet.prov.json",
+        "results/hhi/torque/S03/T01.parquet", "results/hhi/torque/S01", "results/t/a.csv")]
+    assert rule_of == ["torque", "torque", None, None, "r"]

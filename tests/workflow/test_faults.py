@@ -55,7 +55,9 @@ def _add_sheet_row(work: Path, row: str) -> None:
 
 
 # ------------------------------------------------------------------ case 12
-TARGET = "results/hhi/torque/S01/T01.parquet"
+# S01's torque folder (one directory() output per subject, Plan.stage_dirs) and a file in it
+TARGET = "results/hhi/torque/S01"
+TARGET_FILE = f"{TARGET}/T01.parquet"
 
 
 def _digests(work: Path) -> dict[str, str]:
@@ -136,7 +138,7 @@ def test_failed_torque_job_leaves_no_partial_outputs(tmp_path: Path) -> None:
     _write_trial(folder, _trial_frame(), name="T01")
     _write_trial(folder, _trial_frame(rate_hz=950.0), name="T02")
     _add_sheet_row(work, "R01\thhi\tmain\trecorded\t\trecorded/R01")
-    proc = _snakemake(work, "--cores", "1", "results/hhi/torque/R01/T01.parquet")
+    proc = _snakemake(work, "--cores", "1", "results/hhi/torque/R01")
     assert proc.returncode != 0, proc.stdout + proc.stderr
     assert "Error in rule torque_hhi" in proc.stdout + proc.stderr
     out_dir = work / "results/hhi/torque/R01"
@@ -248,7 +250,7 @@ def test_killed_run_resumes_to_same_bytes(tmp_path: Path) -> None:
     proc = _snakemake(clean, "--cores", "1", TARGET, timeout=HANG_S)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     reference = _digests(clean)
-    assert TARGET in reference and "raw/hhi/S01/T02.parquet" in reference
+    assert TARGET_FILE in reference and "raw/hhi/S01/T02.parquet" in reference
 
     work = _copy_repo(tmp_path / "killed")
     # Kill at a well-defined point, not after a timer: a sitecustomize hook (active only in
@@ -283,7 +285,7 @@ def test_killed_run_resumes_to_same_bytes(tmp_path: Path) -> None:
                 pass
         run.wait()
     assert not (work / "raw/hhi/S01/T02.parquet").exists(), "job was not killed mid-way"
-    assert not (work / TARGET).exists()
+    assert not (work / TARGET_FILE).exists()
     assert list((work / ".snakemake/incomplete").glob("*")), "killed job not marked incomplete"
 
     # A kill -9 leaves Snakemake's lock behind; Snakemake says so and names --unlock.

@@ -65,7 +65,7 @@ def test_a_targeted_run_plans_only_the_jobs_its_target_needs(tmp_path):
     from workflow_copy import copy_repo, planned_jobs
 
     work = copy_repo(tmp_path / "wf")
-    assert planned_jobs(work, "results/hhi/torque/S01/T01.parquet") == {
+    assert planned_jobs(work, "results/hhi/torque/S01") == {
         "simulate_hhi": 1, "torque_hhi": 1}
 
 

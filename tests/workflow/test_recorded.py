@@ -243,20 +243,22 @@ def test_adding_or_editing_an_annotation_reruns_the_subjects_segmentation(tmp_pa
     (work / ONLY_CH2).write_text("stages: {chapter3: false, report: false}\n")
     config = load_workflow_config(work / "config/config.yaml", (work / TEST_CONFIG,))
     make_foreign_subject(work / "recorded/R01", config)
-    target = "results/hhi/segments/R01/T02.csv"
+    target = "results/hhi/segments/R01"  # the subject's segment folder (Plan.stage_dirs)
+    seg_file = work / target / "T02.csv"
     ann = work / "recorded/R01/T02.annotation.csv"
     with _with_rows(work, R01_ROW):
         _snakemake(work, "--cores", "1", target)
-        assert pd.read_csv(work / target)["method"].eq("auto").all()
+        assert pd.read_csv(seg_file)["method"].eq("auto").all()
         assert _planned(work, target) == {}
         ann.write_text("t_start,t_end,behaviour\n0.5,2.0,HT\n2.5,4.0,CT\n")  # added
         assert _planned(work, target) == {"segment_hhi": 1}
         _snakemake(work, "--cores", "1", target)
-        seg = pd.read_csv(work / target)
+        seg = pd.read_csv(seg_file)
         assert list(seg["behaviour"]) == ["HT", "CT"] and seg["method"].eq("annotation").all()
         assert _planned(work, target) == {}
         ann.write_text("t_start,t_end,behaviour\n0.5,2.0,HT\n")  # edited
-        later = (work / target).stat().st_mtime + 10
+        # the folder's mtime is the one Snakemake keeps in it
+        later = (work / target / ".snakemake_timestamp").stat().st_mtime + 10
         os.utime(ann, (later, later))
         assert _planned(work, target) == {"segment_hhi": 1}
 
@@ -270,7 +272,7 @@ def test_duplicate_and_unplanned_trial_files_of_a_recorded_subject(tmp_path):
     folder.mkdir(parents=True)
     for name in ("T01.csv", "T02.csv", "T13.csv"):  # DAG building only looks at names
         (folder / name).write_text("x\n")
-    target = ("--workflow-profile", "none", "-n", "results/hhi/torque/R01/T01.parquet")
+    target = ("--workflow-profile", "none", "-n", "results/hhi/torque/R01")
     with _with_rows(work, R01_ROW):
         proc = _snakemake(work, *target)
         assert ("hapsal: warning: recorded/R01/T13.csv: trial not in the trial plan "

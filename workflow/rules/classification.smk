@@ -435,16 +435,8 @@ use rule rate_sensitivity_hhi as wpb_rate_1000 with:
 # simulated dyads in one job (about 1 s of CPU per dyad; one start-up instead of one each).
 rule features_truth_hhi:
     input:
-        table=expand(
-            "results/hhi/torque/{subject}/{trial}.parquet",
-            subject=HHI_SIMULATED,
-            trial=HHI_TRIALS,
-        ),
-        truth=expand(
-            "raw/hhi/{subject}/{trial}.truth.csv",
-            subject=HHI_SIMULATED,
-            trial=HHI_TRIALS,
-        ),
+        table=expand("results/hhi/torque/{subject}", subject=HHI_SIMULATED),
+        truth=expand("raw/hhi/{subject}", subject=HHI_SIMULATED),
     output:
         features="results/hhi/ablation_truth/features.parquet",
         prov="results/hhi/ablation_truth/features.parquet.prov.json",
@@ -460,9 +452,13 @@ rule features_truth_hhi:
         runtime=20,
     params:
         cfg=FEATURES,
+        table=study_files(
+            "results/hhi/torque/{subject}/{trial}.parquet", "hhi", HHI_SIMULATED
+        ),
+        truth=study_files("raw/hhi/{subject}/{trial}.truth.csv", "hhi", HHI_SIMULATED),
     shell:
-        "hapsal features --study hhi --params-json {params.cfg:q} --torque {input.table}"
-        " --segments {input.truth} --out {output.features} > {log} 2>&1"
+        "hapsal features --study hhi --params-json {params.cfg:q} --torque {params.table}"
+        " --segments {params.truth} --out {output.features} > {log} 2>&1"
 
 
 rule dataset_truth_hhi:

@@ -124,6 +124,8 @@ seed_of = PLAN.seed_of
 raw_trial = PLAN.raw_trial
 validation_trial = PLAN.validation_trial
 study_files = PLAN.study_files
+# inputs of per-trial files: a folder a job writes as a whole stands for its files
+stage_inputs = PLAN.stage_inputs
 hri_online_trials = PLAN.hri_online_trials
 handover_sensitivity_subjects = PLAN.handover_sensitivity_subjects
 deviations_subjects = PLAN.deviations_subjects
@@ -131,7 +133,6 @@ hri_fig39_trials = PLAN.hri_fig39_trials
 hri_fig39_truth = PLAN.hri_fig39_truth
 role_args = _targets.role_args
 _fig = _targets.fig
-_sim_outputs = _targets.sim_outputs
 HHI_TRIALS = PLAN.hhi_trials
 HHI_SUBJECTS = PLAN.hhi_subjects
 HHI_SIMULATED = PLAN.hhi_simulated
@@ -171,6 +172,32 @@ def all_targets(report=True):
 
 def hhi_trial_args(wildcards=None):
     return PLAN.hhi_trial_args()
+
+
+def validation_sidecars(subject):
+    """The sidecar of each validation trial (the twin's, or beside a recorded file)."""
+    return [
+        str(Path(validation_trial(subject, t)).with_suffix(".json"))
+        for t in HRI_VALID_TRIALS
+    ]
+
+
+# The per-trial files the agreement stages compare (segments against the twin's truth).
+AGREEMENT_TABLE = "results/{study}/torque/{subject}/{trial}.parquet"
+AGREEMENT_SEGMENTS = "results/{study}/segments/{subject}/{trial}.csv"
+AGREEMENT_TRUTH = "raw/{study}/{subject}/{trial}.truth.csv"
+
+
+def truth_files(pattern, study):
+    """``pattern`` over the study's simulated subjects (those with a ground truth)."""
+    return study_files(pattern, study, TRUTH_SUBJECTS[study])
+
+
+def segment_raw_files(study, subject):
+    """The raw trials pHRI's event-based segmentation reads (pHHI's reads none)."""
+    if study != "hri":
+        return []
+    return [raw_trial(study, subject, t) for t in STUDY_TRIALS[study]]
 
 
 def import_files(subject, study, trials):
@@ -223,6 +250,12 @@ def out_dir(output, index=0):
     return str(Path(output[index]).parent)
 
 
+def stage_files(pattern, study, subject, trials):
+    """``pattern`` (``{trial}``) over ``trials`` of one subject: the per-trial files a
+    stage reads or writes inside a per-subject folder (``Plan.stage_dirs``)."""
+    return [pattern.format(study=study, subject=subject, trial=t) for t in trials]
+
+
 # Where each input of the paper comparison and of the README block lives (role -> path):
 # the workflow's layout, one file each (the package knows only the roles).
 with open(workflow.source_path("../paper_comparison_inputs.yaml")) as _fh:
@@ -253,7 +286,17 @@ def glance_inputs(wildcards):
 def declared_outputs_json():
     """``[[regex, rule], ...]``: every rule's declared outputs, so that the manifest names
     each file's rule from the workflow itself."""
-    rules_out = [
-        (r.name, [f.regex().pattern for f in r.output]) for r in workflow.rules
-    ]
-    return canonical(_targets.declared_outputs(rules_out))
+    from snakemake.io import is_flagged
+
+    def outputs(rule, directory):
+        return [
+            f.regex().pattern
+            for f in rule.output
+            if is_flagged(f, "directory") == directory
+        ]
+
+    rules_out = [(r.name, outputs(r, False)) for r in workflow.rules]
+    dirs_out = [(r.name, outputs(r, True)) for r in workflow.rules]
+    return canonical(
+        _targets.declared_outputs(rules_out, [(n, d) for n, d in dirs_out if d])
+    )

@@ -4,12 +4,8 @@
 
 rule features:
     input:
-        table=lambda w: study_files(
-            "results/{study}/torque/{subject}/{trial}.parquet", w.study, [w.subject]
-        ),
-        segments=lambda w: study_files(
-            "results/{study}/segments/{subject}/{trial}.csv", w.study, [w.subject]
-        ),
+        table="results/{study}/torque/{subject}",
+        segments="results/{study}/segments/{subject}",
     output:
         features="results/{study}/features/{subject}.parquet",
         prov="results/{study}/features/{subject}.parquet.prov.json",
@@ -29,9 +25,15 @@ rule features:
         runtime=15,
     params:
         cfg=FEATURES,
+        table=lambda w: study_files(
+            "results/{study}/torque/{subject}/{trial}.parquet", w.study, [w.subject]
+        ),
+        segments=lambda w: study_files(
+            "results/{study}/segments/{subject}/{trial}.csv", w.study, [w.subject]
+        ),
     shell:
         "hapsal features --study {wildcards.study} --params-json {params.cfg:q}"
-        " --torque {input.table} --segments {input.segments} --out {output.features}"
+        " --torque {params.table} --segments {params.segments} --out {output.features}"
         " > {log} 2>&1"
 
 

@@ -3,8 +3,8 @@
 
 rule figure_2_5:
     input:
-        tables=[f"results/hhi/torque/{FIG25_SUBJECT}/{t}.parquet" for t in FIG25_TRIALS],
-        segments=[f"results/hhi/segments/{FIG25_SUBJECT}/{t}.csv" for t in FIG25_TRIALS],
+        tables=f"results/hhi/torque/{FIG25_SUBJECT}",
+        segments=f"results/hhi/segments/{FIG25_SUBJECT}",
     output:
         report(
             _fig("fig2_5_wrench_patterns"),
@@ -23,8 +23,10 @@ rule figure_2_5:
         runtime=5,
     params:
         stem=lambda w, output: str(Path(output[0]).with_suffix("")),
+        tables=[f"results/hhi/torque/{FIG25_SUBJECT}/{t}.parquet" for t in FIG25_TRIALS],
+        segments=[f"results/hhi/segments/{FIG25_SUBJECT}/{t}.csv" for t in FIG25_TRIALS],
     shell:
-        "hapsal figure wrench-patterns --tables {input.tables} --segments {input.segments}"
+        "hapsal figure wrench-patterns --tables {params.tables} --segments {params.segments}"
         " --out {params.stem} > {log} 2>&1"
 
 
@@ -104,8 +106,7 @@ rule figures_robustness_hhi:
 rule figures_chapter3:
     input:
         confusion="results/hri/classification/WPB_rf/confusion.csv",
-        trials=lambda w: hri_fig39_trials(),
-        truth=lambda w: hri_fig39_truth(),
+        trials=lambda w: stage_inputs(hri_fig39_trials() + hri_fig39_truth()),
         # a recorded subject's import.yaml and sidecars (its trials are read through them)
         meta=lambda w: fig39_meta_files(),
         metrics="results/tables/task_metrics_hri.csv",
@@ -137,8 +138,10 @@ rule figures_chapter3:
         ),
         out=lambda w, output: out_dir(output),
         io=lambda w: fig39_io_flag(),
+        trials=lambda w: hri_fig39_trials(),
+        truth=lambda w: hri_fig39_truth(),
     shell:
-        "hapsal figure chapter3 --confusion {input.confusion} --trials {input.trials}"
-        " --truth {input.truth} --metrics {input.metrics} --tukey {input.tukey}"
+        "hapsal figure chapter3 --confusion {input.confusion} --trials {params.trials}"
+        " --truth {params.truth} --metrics {input.metrics} --tukey {input.tukey}"
         " --out-dir {params.out}"
         " {params.oracle} {params.io} > {log} 2>&1"

@@ -8,7 +8,8 @@
 
 rule simulate_hri_training:
     output:
-        **_sim_outputs(HRI_TRAIN_TRIALS, "raw/hri"),
+        # <trial>.parquet, .json, .truth.csv of every training trial (Plan.stage_dirs)
+        trials=directory("raw/hri/{subject}"),
     log:
         "results/logs/simulate_hri_training/{subject}.log",
     benchmark:
@@ -26,7 +27,7 @@ rule simulate_hri_training:
         # the training twin reads neither the validation plan nor the task-metric threshold
         cfg=stage_params("twin_hri", drop=("validation", *TWIN_HRI_NOT_SIMULATED)),
         seed=lambda w: seed_of(w.subject),
-        out=lambda w, output: out_dir(output),
+        out=lambda w, output: output.trials,
     shell:
         "hapsal simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --experiment training"
@@ -37,7 +38,7 @@ rule simulate_hri_validation:
     input:
         model="results/hri/classification/WPB_rf/model.pkl",
     output:
-        **_sim_outputs(HRI_VALID_TRIALS, HRI_VALIDATION_DIR),
+        trials=directory(f"{HRI_VALIDATION_DIR}/{{subject}}"),
     log:
         "results/logs/simulate_hri_validation/{subject}.log",
     benchmark:
@@ -53,7 +54,7 @@ rule simulate_hri_validation:
     params:
         cfg=stage_params("twin_hri", drop=TWIN_HRI_NOT_SIMULATED),
         seed=lambda w: seed_of(w.subject),
-        out=lambda w, output: out_dir(output),
+        out=lambda w, output: output.trials,
     shell:
         "hapsal simulate-hri --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --experiment validation --model {input.model}"
@@ -64,13 +65,8 @@ rule simulate_hri_validation:
 # give whether and when the trial parked.
 rule task_metrics_hri:
     input:
-        torque=expand(
-            "results/hri/torque/{{subject}}/{trial}.parquet", trial=HRI_VALID_TRIALS
-        ),
-        sidecar=lambda w: [
-            str(Path(validation_trial(w.subject, t)).with_suffix(".json"))
-            for t in HRI_VALID_TRIALS
-        ],
+        torque="results/hri/torque/{subject}",
+        sidecar=lambda w: stage_inputs(validation_sidecars(w.subject)),
     output:
         table="results/hri/task_metrics/{subject}.csv",
         prov="results/hri/task_metrics/{subject}.csv.prov.json",
@@ -94,17 +90,21 @@ rule task_metrics_hri:
         io=lambda w: _params.recorded_io_flag(
             SUBJECT_IO[w.subject], w.subject, IMPORT_SPECS[w.subject]
         ),
+        torque=lambda w: stage_files(
+            "results/hri/torque/{subject}/{trial}.parquet",
+            "hri",
+            w.subject,
+            HRI_VALID_TRIALS,
+        ),
+        sidecars=lambda w: validation_sidecars(w.subject),
     shell:
-        "hapsal task-metrics --params-json {params.cfg:q} --torque {input.torque}"
-        " --sidecars {input.sidecar} {params.io} --out {output.table} > {log} 2>&1"
+        "hapsal task-metrics --params-json {params.cfg:q} --torque {params.torque}"
+        " --sidecars {params.sidecars} {params.io} --out {output.table} > {log} 2>&1"
 
 
 rule online_quality_hri:
     input:
-        trials=lambda w: hri_online_trials(),
-        truth=lambda w: [
-            t.replace(".parquet", ".truth.csv") for t in hri_online_trials()
-        ],
+        trials=lambda w: stage_inputs(hri_online_trials()),
     output:
         table="results/tables/online_quality_hri.csv",
         md="results/tables/online_quality_hri.md",
@@ -123,9 +123,13 @@ rule online_quality_hri:
         runtime=5,
     params:
         cfg=stage_params("twin_hri", "controller.vote_window", "controller.vote_hop"),
+        trials=lambda w: hri_online_trials(),
+        truth=lambda w: [
+            t.replace(".parquet", ".truth.csv") for t in hri_online_trials()
+        ],
     shell:
-        "hapsal online-quality --params-json {params.cfg:q} --inputs {input.trials}"
-        " --truth {input.truth} --out {output.table}"
+        "hapsal online-quality --params-json {params.cfg:q} --inputs {params.trials}"
+        " --truth {params.truth} --out {output.table}"
         " --per-trial {output.per_trial} > {log} 2>&1"
 
 

@@ -9,31 +9,18 @@ for _study in STUDIES:
         name:
             f"segment_{_study}"
         input:
-            table=expand(
-                f"results/{_study}/torque/{{{{subject}}}}/{{trial}}.parquet",
-                trial=STUDY_TRIALS[_study],
-            ),
+            table=f"results/{_study}/torque/{{subject}}",
             # pHRI event-based segmentation reads the raw trials and their sidecars
-            raw=lambda w, st=_study: (
-                [raw_trial(st, w.subject, t) for t in STUDY_TRIALS[st]]
-                if st == "hri"
-                else []
-            ),
+            raw=lambda w, st=_study: stage_inputs(segment_raw_files(st, w.subject)),
             # ... read through the subject's import.yaml (recorded), as the torque stage
-            meta=lambda w, st=_study: (
+            meta=lambda w, st=_study: stage_inputs(
                 raw_meta_files(w.subject, st, STUDY_TRIALS[st]) if st == "hri" else []
             ),
             # a recorded trial's manual annotation replaces its automatic segmentation
             annotation=lambda w, st=_study: annotation_files(w.subject, st),
         output:
-            segments=expand(
-                f"results/{_study}/segments/{{{{subject}}}}/{{trial}}.csv",
-                trial=STUDY_TRIALS[_study],
-            ),
-            prov=expand(
-                f"results/{_study}/segments/{{{{subject}}}}/{{trial}}.csv.prov.json",
-                trial=STUDY_TRIALS[_study],
-            ),
+            # <trial>.csv and .csv.prov.json of every trial (Plan.stage_dirs)
+            segments=directory(f"results/{_study}/segments/{{subject}}"),
         log:
             f"results/logs/segment_{_study}/{{subject}}.log",
         benchmark:
@@ -53,7 +40,23 @@ for _study in STUDIES:
             annotations=lambda w, input: (
                 f"--annotations {input.annotation}" if input.annotation else ""
             ),
-            raw=lambda w, input: f"--raw {input.raw}" if input.raw else "",
+            raw=lambda w, st=_study: (
+                f"--raw {' '.join(files)}"
+                if (files := segment_raw_files(st, w.subject))
+                else ""
+            ),
+            tables=lambda w, st=_study: stage_files(
+                "results/{study}/torque/{subject}/{trial}.parquet",
+                st,
+                w.subject,
+                STUDY_TRIALS[st],
+            ),
+            segments=lambda w, st=_study: stage_files(
+                "results/{study}/segments/{subject}/{trial}.csv",
+                st,
+                w.subject,
+                STUDY_TRIALS[st],
+            ),
             # pHRI: Q_START as the controller that produced the recording reads it
             q_start=Q_START_ARG[_study],
             io=lambda w, st=_study: _params.raw_io_flag(
@@ -61,27 +64,17 @@ for _study in STUDIES:
             ),
         shell:
             "hapsal segment --study {params.study} --params-json {params.cfg:q}"
-            " {params.annotations} --inputs {input.table} {params.raw} {params.q_start}"
+            " {params.annotations} --inputs {params.tables} {params.raw} {params.q_start}"
             " {params.io}"
-            " --outputs {output.segments} > {log} 2>&1"
+            " --outputs {params.segments} > {log} 2>&1"
 
 
 # Frame-wise agreement of the automatic segmentation with the twins' ground truth.
 rule segmentation_agreement:
     input:
-        table=lambda w: study_files(
-            "results/{study}/torque/{subject}/{trial}.parquet",
-            w.study,
-            TRUTH_SUBJECTS[w.study],
-        ),
-        segments=lambda w: study_files(
-            "results/{study}/segments/{subject}/{trial}.csv",
-            w.study,
-            TRUTH_SUBJECTS[w.study],
-        ),
-        truth=lambda w: study_files(
-            "raw/{study}/{subject}/{trial}.truth.csv", w.study, TRUTH_SUBJECTS[w.study]
-        ),
+        table=lambda w: stage_inputs(truth_files(AGREEMENT_TABLE, w.study)),
+        segments=lambda w: stage_inputs(truth_files(AGREEMENT_SEGMENTS, w.study)),
+        truth=lambda w: stage_inputs(truth_files(AGREEMENT_TRUTH, w.study)),
     output:
         csv=report(
             "results/tables/segmentation_agreement_{study}.csv",
@@ -104,17 +97,22 @@ rule segmentation_agreement:
         runtime=10,
     params:
         classes=lambda w: CLASSES[w.study],
+        table=lambda w: truth_files(AGREEMENT_TABLE, w.study),
+        segments=lambda w: truth_files(AGREEMENT_SEGMENTS, w.study),
+        truth=lambda w: truth_files(AGREEMENT_TRUTH, w.study),
     shell:
-        "hapsal agreement --torque {input.table} --segments {input.segments}"
-        " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"
+        "hapsal agreement --torque {params.table} --segments {params.segments}"
+        " --truth {params.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"
 
 
 # Per pHHI trial, the sequence the matcher used: Table 2.1's or a documented alternative
 # (issue 22; read from the segment files' provenance, so those files stay as they are).
 rule matched_sequences_hhi:
     input:
-        prov=study_files("results/hhi/segments/{subject}/{trial}.csv.prov.json", "hhi"),
-        sidecar=study_files("results/hhi/torque/{subject}/{trial}.json", "hhi"),
+        stage_inputs(
+            study_files("results/hhi/segments/{subject}/{trial}.csv.prov.json", "hhi")
+            + study_files("results/hhi/torque/{subject}/{trial}.json", "hhi")
+        ),
     output:
         csv="results/hhi/segments/matched_sequences.csv",
         prov="results/hhi/segments/matched_sequences.csv.prov.json",
@@ -128,8 +126,11 @@ rule matched_sequences_hhi:
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        prov=study_files("results/hhi/segments/{subject}/{trial}.csv.prov.json", "hhi"),
+        sidecar=study_files("results/hhi/torque/{subject}/{trial}.json", "hhi"),
     shell:
-        "hapsal matched-sequences --provenance {input.prov} --sidecars {input.sidecar}"
+        "hapsal matched-sequences --provenance {params.prov} --sidecars {params.sidecar}"
         " --out {output.csv} > {log} 2>&1"
 
 
@@ -137,19 +138,10 @@ rule matched_sequences_hhi:
 # (twin.conflict_mode; docs/segmentation_pHHI.md, "By conflict resolution").
 rule segmentation_by_resolution_hhi:
     input:
-        table=study_files(
-            "results/hhi/torque/{subject}/{trial}.parquet",
-            "hhi",
-            TRUTH_SUBJECTS["hhi"],
-        ),
-        sidecar=study_files(
-            "results/hhi/torque/{subject}/{trial}.json", "hhi", TRUTH_SUBJECTS["hhi"]
-        ),
-        segments=study_files(
-            "results/hhi/segments/{subject}/{trial}.csv", "hhi", TRUTH_SUBJECTS["hhi"]
-        ),
-        truth=study_files(
-            "raw/hhi/{subject}/{trial}.truth.csv", "hhi", TRUTH_SUBJECTS["hhi"]
+        trials=stage_inputs(
+            truth_files(AGREEMENT_TABLE, "hhi")
+            + truth_files(AGREEMENT_SEGMENTS, "hhi")
+            + truth_files(AGREEMENT_TRUTH, "hhi")
         ),
         twin_trials="results/tables/twin_trials_hhi.csv",
     output:
@@ -171,9 +163,12 @@ rule segmentation_by_resolution_hhi:
         runtime=10,
     params:
         classes=CLASSES["hhi"],
+        table=truth_files(AGREEMENT_TABLE, "hhi"),
+        segments=truth_files(AGREEMENT_SEGMENTS, "hhi"),
+        truth=truth_files(AGREEMENT_TRUTH, "hhi"),
     shell:
-        "hapsal agreement-by-resolution --torque {input.table} --segments {input.segments}"
-        " --truth {input.truth} --twin-trials {input.twin_trials}"
+        "hapsal agreement-by-resolution --torque {params.table} --segments {params.segments}"
+        " --truth {params.truth} --twin-trials {input.twin_trials}"
         " --classes {params.classes} --out {output.csv} > {log} 2>&1"
 
 
@@ -181,13 +176,8 @@ rule segmentation_by_resolution_hhi:
 # direction, against the ground truth (hapsal.segmentation.readings).
 rule segmentation_readings_hhi:
     input:
-        table=study_files(
-            "results/hhi/torque/{subject}/{trial}.parquet",
-            "hhi",
-            TRUTH_SUBJECTS["hhi"],
-        ),
-        truth=study_files(
-            "raw/hhi/{subject}/{trial}.truth.csv", "hhi", TRUTH_SUBJECTS["hhi"]
+        stage_inputs(
+            truth_files(AGREEMENT_TABLE, "hhi") + truth_files(AGREEMENT_TRUTH, "hhi")
         ),
     output:
         csv="results/tables/segmentation_readings_hhi.csv",
@@ -205,6 +195,8 @@ rule segmentation_readings_hhi:
     params:
         cfg=SEGMENTATION["hhi"],
         classes=CLASSES["hhi"],
+        table=truth_files(AGREEMENT_TABLE, "hhi"),
+        truth=truth_files(AGREEMENT_TRUTH, "hhi"),
     shell:
-        "hapsal segmentation-readings --params-json {params.cfg:q} --torque {input.table}"
-        " --truth {input.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"
+        "hapsal segmentation-readings --params-json {params.cfg:q} --torque {params.table}"
+        " --truth {params.truth} --classes {params.classes} --out {output.csv} > {log} 2>&1"

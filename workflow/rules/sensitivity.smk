@@ -65,6 +65,12 @@ use rule torque_hhi as twin_sensitivity_torque_hhi with:
         f"{SENS_VDIR}/benchmarks/torque_hhi/{{subject}}.tsv"
     wildcard_constraints:
         **SENS_WILDCARDS,
+    # (`with: params` replaces all of them) a variant's trials are its per-trial files
+    params:
+        cfg=lambda w: SUBJECT_IO[w.subject],
+        study="hhi",
+        raw=lambda w, input: list(input.raw),
+        tables=lambda w, output: list(output.table),
 
 
 use rule segment_hhi as twin_sensitivity_segment_hhi with:
@@ -82,6 +88,17 @@ use rule segment_hhi as twin_sensitivity_segment_hhi with:
         f"{SENS_VDIR}/benchmarks/segment_hhi/{{subject}}.tsv"
     wildcard_constraints:
         **SENS_WILDCARDS,
+    params:
+        cfg=SEGMENTATION["hhi"],
+        study="hhi",
+        annotations="",
+        raw="",
+        q_start=Q_START_ARG["hhi"],
+        io=lambda w: _params.raw_io_flag(
+            config, SUBJECT_IO[w.subject], "hhi", w.subject
+        ),
+        tables=lambda w, input: list(input.table),
+        segments=lambda w, output: list(output.segments),
 
 
 use rule features as twin_sensitivity_features with:
@@ -97,6 +114,10 @@ use rule features as twin_sensitivity_features with:
         f"{SENS_VDIR}/benchmarks/features/{{study}}_{{subject}}.tsv"
     wildcard_constraints:
         **SENS_WILDCARDS,
+    params:
+        cfg=FEATURES,
+        table=lambda w, input: list(input.table),
+        segments=lambda w, input: list(input.segments),
 
 
 # The variant's dataset pools its simulated dyads only (recorded subjects have no twin).
@@ -160,6 +181,11 @@ use rule segmentation_agreement as twin_sensitivity_segmentation_agreement with:
         f"{SENS_VDIR}/benchmarks/segmentation_agreement/{{study}}.tsv"
     wildcard_constraints:
         **SENS_WILDCARDS,
+    params:
+        classes=lambda w: CLASSES[w.study],
+        table=lambda w, input: list(input.table),
+        segments=lambda w, input: list(input.segments),
+        truth=lambda w, input: list(input.truth),
 
 
 rule twin_sensitivity_variant:

@@ -21,23 +21,13 @@ for _name, (_study, _trials, _subjects, _trial_file) in TORQUE_PLANS.items():
         name:
             _name
         input:
-            raw=lambda w, st=_study, tr=_trials, f=_trial_file: [
-                f(st, w.subject, t) for t in tr
-            ],
+            raw=lambda w, st=_study, tr=_trials, f=_trial_file: stage_inputs(
+                [f(st, w.subject, t) for t in tr]
+            ),
             spec=lambda w, st=_study, tr=_trials: import_files(w.subject, st, tr),
         output:
-            table=expand(
-                f"results/{_study}/torque/{{{{subject}}}}/{{trial}}.parquet",
-                trial=_trials,
-            ),
-            sidecar=expand(
-                f"results/{_study}/torque/{{{{subject}}}}/{{trial}}.json",
-                trial=_trials,
-            ),
-            prov=expand(
-                f"results/{_study}/torque/{{{{subject}}}}/{{trial}}.parquet.prov.json",
-                trial=_trials,
-            ),
+            # <trial>.parquet, .json (sidecar), .parquet.prov.json (Plan.stage_dirs)
+            tables=directory(f"results/{_study}/torque/{{subject}}"),
         log:
             f"results/logs/{_name}/{{subject}}.log",
         benchmark:
@@ -54,7 +44,13 @@ for _name, (_study, _trials, _subjects, _trial_file) in TORQUE_PLANS.items():
         params:
             cfg=lambda w: SUBJECT_IO[w.subject],
             study=_study,
+            raw=lambda w, st=_study, tr=_trials, f=_trial_file: [
+                f(st, w.subject, t) for t in tr
+            ],
+            tables=lambda w, st=_study, tr=_trials: stage_files(
+                "results/{study}/torque/{subject}/{trial}.parquet", st, w.subject, tr
+            ),
         shell:
             "hapsal torque --study {params.study} --params-json {params.cfg:q}"
-            " --subject {wildcards.subject} --inputs {input.raw}"
-            " --outputs {output.table} > {log} 2>&1"
+            " --subject {wildcards.subject} --inputs {params.raw}"
+            " --outputs {params.tables} > {log} 2>&1"

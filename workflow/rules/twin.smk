@@ -4,9 +4,8 @@
 
 rule simulate_hhi:
     output:
-        parquet=expand("raw/hhi/{{subject}}/{trial}.parquet", trial=HHI_TRIALS),
-        sidecar=expand("raw/hhi/{{subject}}/{trial}.json", trial=HHI_TRIALS),
-        truth=expand("raw/hhi/{{subject}}/{trial}.truth.csv", trial=HHI_TRIALS),
+        # <trial>.parquet, .json (sidecar) and .truth.csv of every trial (Plan.stage_dirs)
+        trials=directory("raw/hhi/{subject}"),
     log:
         "results/logs/simulate_hhi/{subject}.log",
     benchmark:
@@ -23,7 +22,7 @@ rule simulate_hhi:
         cfg=stage_params("twin_hhi"),
         seed=lambda w: seed_of(w.subject),
         trials=hhi_trial_args,
-        out=lambda w, output: out_dir(output),
+        out=lambda w, output: output.trials,
     shell:
         "hapsal simulate-hhi --params-json {params.cfg:q} --subject {wildcards.subject}"
         " --seed {params.seed} --trials {params.trials}"
@@ -34,7 +33,9 @@ rule simulate_hhi:
 # its conflicts were resolved (hapsal.classification.robustness.twin_trial_endings).
 rule twin_trials_hhi:
     input:
-        sidecar=study_files("raw/hhi/{subject}/{trial}.json", "hhi", HHI_SIMULATED),
+        stage_inputs(
+            study_files("raw/hhi/{subject}/{trial}.json", "hhi", HHI_SIMULATED)
+        ),
     output:
         csv="results/tables/twin_trials_hhi.csv",
         prov="results/tables/twin_trials_hhi.csv.prov.json",
@@ -48,5 +49,7 @@ rule twin_trials_hhi:
     resources:
         mem_mb=500,
         runtime=5,
+    params:
+        sidecars=study_files("raw/hhi/{subject}/{trial}.json", "hhi", HHI_SIMULATED),
     shell:
-        "hapsal twin-trials --sidecars {input.sidecar} --out {output.csv} > {log} 2>&1"
+        "hapsal twin-trials --sidecars {params.sidecars} --out {output.csv} > {log} 2>&1"

@@ -225,6 +225,35 @@ class Plan:
         return {"hhi": self.hhi_simulated,
                 "hri": self.subjects("hri", "training", "simulated")}
 
+    # ------------------------------------------------------------ per-subject folders
+    @cached_property
+    def stage_dirs(self) -> frozenset[str]:
+        """Folders one job writes as a whole (Snakemake ``directory()`` outputs): each
+        simulated subject's raw trials (``raw/<study>/<subject>``) and closed-loop
+        validation trials (``results/hri/validation/<subject>``), and each subject's torque
+        and segment tables (``results/<study>/{torque,segments}/<subject>``). The files
+        inside keep their per-trial paths; the DAG sees one folder instead of about 30
+        files per subject and stage (docs/speed.md, "No-op")."""
+        dirs = {f"raw/hhi/{s}" for s in self.hhi_simulated}
+        dirs |= {f"raw/hri/{s}" for s in self.subjects("hri", "training", "simulated")}
+        dirs |= {f"{HRI_VALIDATION_DIR}/{s}"
+                 for s in self.subjects("hri", "validation", "simulated")}
+        for study, subs in self.study_subjects.items():
+            dirs |= {f"results/{study}/{stage}/{s}" for s in subs
+                     for stage in ("torque", "segments")}
+        dirs |= {f"results/hri/torque/{s}" for s in self.hri_valid_subjects}
+        return frozenset(dirs)
+
+    def stage_inputs(self, files: list[str]) -> list[str]:
+        """Snakemake inputs for ``files``: a file inside one of :attr:`stage_dirs` stands
+        for its folder (listed once, at its first file), any other file (a recorded trial,
+        an import spec) for itself. The stage still gets ``files`` on its command line."""
+        out: dict[str, None] = {}
+        for f in files:
+            folder = f.rpartition("/")[0]
+            out[folder if folder in self.stage_dirs else f] = None
+        return list(out)
+
     def study_files(self, pattern: str, study: str, subject_list: list[str] | None = None,
                     trials: list[str] | None = None) -> list[str]:
         """``pattern`` (``{study}``, ``{subject}``, ``{trial}``) over the study's subjects x

@@ -12,14 +12,6 @@ def fig(name: str) -> list[str]:
     return [f"results/figures/{name}.png", f"results/figures/{name}.pdf"]
 
 
-def sim_outputs(trials: list[str], base: str) -> dict[str, list[str]]:
-    """The twin's outputs per trial under ``base/{subject}/`` (``{subject}`` kept as a
-    wildcard): the trial table, its sidecar and the ground truth."""
-    return {kind: [f"{base}/{{subject}}/{t}.{ext}" for t in trials]
-            for kind, ext in (("parquet", "parquet"), ("sidecar", "json"),
-                              ("truth", "truth.csv"))}
-
-
 def chapter2_figures(plan: Plan) -> list[str]:
     figs = fig("fig2_7_force_sets") + fig("fig2_13_selected_subsets")
     if plan.fig25_subject and len(plan.fig25_trials) == 2:
@@ -78,7 +70,8 @@ def all_targets(plan: Plan, report: bool = True) -> list[str]:
     """Every default target; ``report=False``: without the report (the manifest's inputs)."""
     targets = []
     if plan.hhi_subjects:
-        targets += plan.study_files("results/hhi/torque/{subject}/{trial}.parquet", "hhi")
+        # each subject's torque folder (Plan.stage_dirs): the tables of every trial
+        targets += [f"results/hhi/torque/{s}" for s in plan.study_subjects["hhi"]]
         if plan.stage_on("chapter2"):
             targets += chapter2_targets(plan)
     if plan.stage_on("chapter3"):
@@ -175,10 +168,14 @@ def factor_names(names: list[str]) -> str:
     return f"(?:{'|'.join(names)})"
 
 
-def declared_outputs(rules: list[tuple[str, list[str]]]) -> list[list[str]]:
+def declared_outputs(rules: list[tuple[str, list[str]]],
+                     directories: list[tuple[str, list[str]]] = ()) -> list[list[str]]:
     """``[[regex, rule], ...]`` from (rule name, output regexes) pairs: outputs of one rule
-    in one folder share one regex (the table stays small enough for a command line)."""
-    table = []
+    in one folder share one regex (the table stays small enough for a command line).
+    ``directories``: (rule name, regexes of its ``directory()`` outputs), whose every file
+    below is the rule's."""
+    table = [[f"{rx.removesuffix('$')}/.+$", name]
+             for name, regexes in directories for rx in regexes]
     for name, regexes in rules:
         by_dir: dict[str, list[str]] = {}
         for pattern in regexes:

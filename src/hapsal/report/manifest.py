@@ -14,6 +14,8 @@ from pathlib import Path
 MANIFEST_EXCLUDE = ("logs/", "benchmarks/", "sensitivity/", "report.html", "MANIFEST.tsv")
 #: tracked in the repository (not made by a rule)
 REPOSITORY_FILES = ("README.md",)
+#: the empty file Snakemake keeps in each ``directory()`` output as its mtime (bookkeeping)
+SNAKEMAKE_TIMESTAMP = ".snakemake_timestamp"
 #: rule column of a file no rule declares
 UNDECLARED = "undeclared"
 
@@ -24,7 +26,7 @@ def result_files(results: str | Path) -> list[str]:
     return sorted(
         str(p) for p in root.rglob("*")
         if p.is_file() and not any(x in str(p.relative_to(root)) for x in MANIFEST_EXCLUDE)
-        and not p.name.endswith(".tmp")
+        and not p.name.endswith(".tmp") and p.name != SNAKEMAKE_TIMESTAMP
     )
 
 
