@@ -120,6 +120,18 @@ MODULES: dict[str, list[str]] = {
         # in-process `hapsal segment` (main([...])): reaches segmentation.stage
         "tests/cli/test_segmentation.py",
     ],
+    # the raw-data I/O layer; test_readers.py and test_importspec.py reach validate,
+    # plausibility and orientation in-process through load_trial
+    "io": [
+        "tests/io/test_validate.py",
+        "tests/io/test_plausibility.py",
+        "tests/io/test_orientation.py",
+        "tests/io/test_readers.py",
+        "tests/io/test_importspec.py",
+        "tests/io/test_atomic.py",
+        "tests/io/test_schema.py",
+        "tests/io/test_feature_tables.py",
+    ],
 }
 
 # Slow end-to-end tests left out of a module's mutation run (each would run for every
@@ -156,6 +168,8 @@ PARTS: dict[str, tuple[str, list[str]]] = {
     "hri.online": ("hri", ["online.py"]),
     # the study-level drivers (cohort re-draws, hand-over sensitivity, deviations): twin runs
     "hri.studies": ("hri", ["cohorts.py", "deviations.py", "handover_sensitivity.py"]),
+    # the recorded-data import checks (strict validation, plausibility, orientation formats)
+    "io.checks": ("io", ["validate.py", "plausibility.py", "orientation.py"]),
 }
 MODULES.update({name: MODULES[pkg] for name, (pkg, _) in PARTS.items()})
 

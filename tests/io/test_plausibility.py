@@ -312,3 +312,408 @@ def test_rest_tilt_measures_rotation_about_the_horizontal_axes_only():
     # only the rest window counts: tilting after the lift (t > 4 s) is the task
     lifted = level.assign(rot_y=np.where(t > 4.0, 1.0, 0.0))
     assert plausibility.check_rest_tilt(lifted, 4.0, 10.0, None) is None
+
+
+# ------------------------------------------------------------------ the checks one by one
+# Hand-made arrays, in-process (the CLI tests above run ``hapsal torque`` in a subprocess):
+# each check's threshold is pinned on both sides of its boundary and its text word for word.
+
+def test_the_supported_rate_range_includes_both_ends():
+    assert plausibility.check_sample_rate_range(100.0, 100.0, 2000.0) is None
+    assert plausibility.check_sample_rate_range(2000.0, 100.0, 2000.0) is None
+    assert plausibility.check_sample_rate_range(99.5, 100.0, 2000.0) == (
+        "sample_rate_hz", "99.5 Hz is outside the supported 100-2000 Hz",
+        "check the declared rate (Hz, not kHz) in the sidecar or import.yaml")
+    assert plausibility.check_sample_rate_range(2000.5, 100.0, 2000.0)[1] == \
+        "2000.5 Hz is outside the supported 100-2000 Hz"
+
+
+def test_a_trial_lasting_exactly_the_minimum_passes_and_a_shorter_one_is_named():
+    t = np.array([0.25, 0.75, 1.75])  # lasts 1.5 s: last minus first timestamp
+    assert plausibility.check_min_duration(t, 1.5) is None
+    assert plausibility.check_min_duration(t, 1.75) == (
+        "time", "trial lasts 1.5 s (3 samples), shorter than the minimum 1.75 s",
+        "export the whole trial (a truncated file?), or lower io.checks.min_duration in "
+        "import.yaml if such short trials are intended")
+
+
+def test_time_gap_rounds_the_step_to_samples_and_allows_exactly_max_samples():
+    # at 4 Hz a step of 1.75 s is 7 sample periods: 6 samples skipped after row 2
+    t = np.array([0.0, 0.25, 0.5, 2.25, 2.5])
+    assert plausibility.check_time_gaps(t, 4.0, 6) is None
+    assert plausibility.check_time_gaps(t, 4.0, 5) == (
+        "time: row 3",
+        "time gap of 1.75 s between time[2] = 0.5 s and time[3] = 2.25 s skips 6 samples "
+        "at 4 Hz (allowed 5)",
+        "re-export the missing samples, or raise io.checks.time_gap.max_samples")
+    # a step of 2.6 periods rounds to 3 (2 skipped), not down to 2 (1 skipped)
+    jitter = np.array([0.0, 0.25, 0.9, 1.15])
+    assert plausibility.check_time_gaps(jitter, 4.0, 1)[1].endswith(
+        "skips 2 samples at 4 Hz (allowed 1)")
+    assert plausibility.check_time_gaps(jitter, 4.0, 2) is None
+
+
+def test_range_allows_the_limit_itself_and_counts_the_samples_beyond_it():
+    t = np.array([0.0, 0.5, 1.0, 1.5, 2.0])
+    at_limit = np.array([0.0, 2.0, -2.0, 1.0, 0.0])
+    assert plausibility.check_range(at_limit, "S_Ty", 2.0, t, "src") is None
+    beyond = np.array([0.0, 1.0, -2.5, 2.25, 2.0])  # |-2.5| and 2.25 exceed +-2
+    assert plausibility.check_range(beyond, "S_Ty", 2.0, t, "ATI Mini40/SI-40-2") == (
+        "column S_Ty: row 2",
+        "-2.5 N*m at time 1.0 s is outside the sensor's calibrated range +-2 N*m "
+        "(ATI Mini40/SI-40-2; 2 sample(s) outside)",
+        "check the declared unit of this column, or declare the sensor's calibration "
+        "(sensors.<K>.calibration or range_force_n / range_torque_nm in the sidecar or "
+        "import.yaml)")
+    field, problem, _ = plausibility.check_range(np.array([0.0, 41.0]), "E_Fz", 40.0,
+                                                 t[:2], "x")
+    assert field == "column E_Fz: row 1"
+    assert problem == ("41 N at time 0.5 s is outside the sensor's calibrated range +-40 N "
+                       "(x; 1 sample(s) outside)")
+
+
+def test_saturation_needs_min_samples_identical_values_at_fraction_of_the_limit():
+    t = np.arange(12) * 0.5
+    # rows 2-5: four samples at exactly 0.9 x 2 N*m = -1.8; rows 8-10: three at the limit
+    v = np.array([0.0, 0.1, -1.8, -1.8, -1.8, -1.8, 0.3, 0.2, 2.0, 2.0, 2.0, 0.0])
+    assert plausibility.check_saturation(v, "E_Tx", 2.0, t, 4, 0.9, "src") == (
+        "column E_Tx: row 2",
+        "saturated: 4 identical samples of -1.8 N*m from time 1.0 s, at 90% of the "
+        "calibrated range +-2 N*m (src; 4 saturated sample(s) in this channel)",
+        "re-record with a larger calibration, or accept it with "
+        "io.checks.saturation.policy: warn")
+    # with min_samples = 3 the plateau at the limit counts too: 4 + 3 saturated samples
+    assert plausibility.check_saturation(v, "E_Tx", 2.0, t, 3, 0.9, "src")[1].endswith(
+        "(src; 7 saturated sample(s) in this channel)")
+    # a plateau just under fraction x limit, or one sample short, is no saturation
+    assert plausibility.check_saturation(v, "E_Tx", 2.0, t, 5, 0.9, "src") is None
+    assert plausibility.check_saturation(v, "E_Tx", 2.0, t, 4, 0.91, "src") is None
+    # only the plateau at the limit (rows 8-10) is left with fraction 0.95
+    field, problem, _ = plausibility.check_saturation(v, "E_Fx", 2.0, t, 3, 0.95, "src")
+    assert field == "column E_Fx: row 8"
+    assert problem.startswith("saturated: 3 identical samples of 2 N from time 4.0 s, at "
+                              "100% of the calibrated range +-2 N (src; 3 saturated")
+    assert plausibility.check_saturation(np.array([]), "E_Fx", 2.0, t[:0], 1, 0.0, "s") is None
+
+
+def test_a_single_sample_run_and_the_last_run_are_plateaus_too():
+    # a run at the very end and one of length 1 (min_samples = 1): the run bounds are exact
+    t = np.arange(5) * 1.0
+    v = np.array([0.5, 0.5, 3.0, 1.0, 1.0])
+    assert plausibility.check_saturation(v, "E_Fy", 3.0, t, 1, 1.0, "s")[0] == \
+        "column E_Fy: row 2"
+    field, problem, _ = plausibility.check_saturation(v, "E_Fy", 1.0, t, 2, 1.0, "s")
+    assert field == "column E_Fy: row 3"
+    assert problem.startswith("saturated: 2 identical samples of 1 N from time 3.0 s")
+
+
+# ------------------------------------------------------------------ sensor limits
+def test_sensor_limits_default_to_the_studys_calibration():
+    force, torque, source = plausibility.sensor_limits(None, None, "hhi", "E")
+    assert force.tolist() == [40.0, 40.0, 120.0] and torque.tolist() == [2.0, 2.0, 2.0]
+    assert source == "ATI Mini40/SI-40-2 (default)"
+    force, torque, source = plausibility.sensor_limits({}, None, "hri", "R")
+    assert force.tolist() == [145.0, 145.0, 290.0] and torque.tolist() == [5.0, 5.0, 5.0]
+    assert source == "ATI Mini45/SI-145-5 (default)"
+
+
+def test_the_sidecar_entry_wins_over_io_sensors_and_a_range_over_a_calibration():
+    cfg = _io()
+    cfg["sensors"]["hhi"]["S"] = {"range_force_n": [10, 20, 30], "range_torque_nm": [1, 2, 3]}
+    default = typed_io(cfg).sensors.hhi.S
+    # io.sensors alone (a sidecar entry without calibration or range does not count)
+    force, torque, source = plausibility.sensor_limits({"calibration": None}, default,
+                                                       "hhi", "S")
+    assert force.tolist() == [10.0, 20.0, 30.0] and torque.tolist() == [1.0, 2.0, 3.0]
+    assert source == "io.sensors.S range"
+    force, torque, source = plausibility.sensor_limits({"calibration": "Mini40/SI-20-1"},
+                                                       default, "hhi", "S")
+    assert (force.tolist(), torque.tolist()) == ([20.0, 20.0, 60.0], [1.0, 1.0, 1.0])
+    assert source == "ATI Mini40/SI-20-1"
+    both = {"calibration": "Mini40/SI-20-1", "range_force_n": [7, 8, 9],
+            "range_torque_nm": [0.5, 0.5, 0.75]}
+    force, torque, source = plausibility.sensor_limits(both, default, "hhi", "S")
+    assert (force.tolist(), torque.tolist()) == ([7.0, 8.0, 9.0], [0.5, 0.5, 0.75])
+    assert source == "sidecar sensors.S range"
+    # the shipped io.sensors names a calibration
+    shipped = typed_io(_io()).sensors.hhi.E
+    assert plausibility.sensor_limits(None, shipped, "hhi", "E")[2] == "ATI Mini40/SI-40-2"
+
+
+def _limit_error(entry) -> str:
+    with pytest.raises(HapsalInputError) as err:
+        plausibility.sensor_limits(entry, None, "hhi", "S", "rec/T01.json")
+    return str(err.value)
+
+
+@pytest.mark.parametrize("given", ["range_force_n", "range_torque_nm"])
+def test_a_force_range_without_a_torque_range_is_an_error(given):
+    assert _limit_error({given: [1, 2, 3]}) == (
+        "rec/T01.json: sidecar sensors.S: range_force_n and range_torque_nm go together. "
+        "Fix: give both (N and N*m, per axis x, y, z).")
+
+
+@pytest.mark.parametrize("field, value, shown", [
+    ("range_force_n", [1, 2], "[1, 2]"),
+    ("range_force_n", "abc", "'abc'"),
+    ("range_torque_nm", [1, 0, 3], "[1, 0, 3]"),
+    ("range_torque_nm", [1, -2, 3], "[1, -2, 3]"),
+    ("range_torque_nm", [1, float("inf"), 3], "[1, inf, 3]"),
+    ("range_torque_nm", [1, float("nan"), 3], "[1, nan, 3]"),
+    ("range_force_n", [40, None, 120], "[40, None, 120]"),  # a JSON null
+    ("range_force_n", ["40", "x", "120"], "['40', 'x', '120']"),
+], ids=["two_numbers", "text", "zero", "negative", "inf", "nan", "null", "text_entry"])
+def test_a_declared_range_must_be_three_positive_numbers(field, value, shown):
+    entry = {"range_force_n": [40, 40, 120], "range_torque_nm": [2, 2, 2], field: value}
+    assert _limit_error(entry) == (
+        f"rec/T01.json: sidecar sensors.S.{field}: must be 3 positive numbers (x, y, z), got "
+        f"{shown}. Fix: write the calibrated range per axis from the sensor's datasheet.")
+
+
+def test_an_unknown_calibration_lists_the_known_ones():
+    assert _limit_error({"calibration": "Mini40/SI-99"}) == (
+        "rec/T01.json: sidecar sensors.S.calibration: unknown calibration 'Mini40/SI-99'. "
+        "Fix: use one of ['Mini40/SI-20-1', 'Mini40/SI-40-2', 'Mini40/SI-80-4', "
+        "'Mini45/SI-145-5', 'Mini45/SI-290-10', 'Mini45/SI-580-20'] or give range_force_n "
+        "and range_torque_nm.")
+
+
+# ------------------------------------------------------------------ run_checks in-process
+RANGE_FIX = ("Fix: check the declared unit of this column, or declare the sensor's "
+             "calibration (sensors.<K>.calibration or range_force_n / range_torque_nm in the "
+             "sidecar or import.yaml).")
+
+
+def _checks(**checks):
+    """The typed ``io.checks`` of the shipped config with ``checks`` updated."""
+    return typed_io(_io(**checks)).checks
+
+
+def _short_trial() -> pd.DataFrame:
+    """A valid 5.99 s pHHI trial at 100 Hz (600 samples; the 5 s minimum holds)."""
+    return trial_frame(n=600, rate_hz=100.0)
+
+
+def _problem(frame, meta, checks, study="hhi", **kw) -> str:
+    with pytest.raises(HapsalInputError) as err:
+        plausibility.run_checks(frame, meta, study, "rec/T01.parquet", checks, **kw)
+    return str(err.value)
+
+
+def test_run_checks_warns_or_raises_per_policy_with_the_whole_line():
+    df = _short_trial()
+    df.loc[10, "E_Tz"] = 3.0  # beyond the 2 N*m of the default SI-40-2
+    df.loc[20, "S_Fz"] = -130.0  # beyond its 120 N (z)
+    meta = {"sample_rate_hz": 100.0}
+    first = ("rec/T01.parquet: column E_Tz: row 10: 3 N*m at time 0.1 s is outside the "
+             "sensor's calibrated range +-2 N*m (ATI Mini40/SI-40-2 (default); 1 sample(s) "
+             f"outside). {RANGE_FIX}")
+    second = ("rec/T01.parquet: column S_Fz: row 20: -130 N at time 0.2 s is outside the "
+              "sensor's calibrated range +-120 N (ATI Mini40/SI-40-2 (default); 1 sample(s) "
+              f"outside). {RANGE_FIX}")
+    assert _problem(df, meta, None) == first  # no io.checks: the defaults (range: error)
+    assert plausibility.run_checks(df, meta, "hhi", "rec/T01.parquet",
+                                   _checks(range={"policy": "warn"})) == [first, second]
+    assert plausibility.run_checks(df, meta, "hhi", "rec/T01.parquet",
+                                   _checks(range={"policy": "off"})) == []
+    # io.sensors (the typed defaults) names the calibration: no "(default)"
+    shipped = typed_io(_io()).sensors.hhi
+    assert _problem(df, meta, None, sensor_defaults=shipped).startswith(
+        "rec/T01.parquet: column E_Tz: row 10: 3 N*m at time 0.1 s is outside the sensor's "
+        "calibrated range +-2 N*m (ATI Mini40/SI-40-2; 1 sample(s) outside)")
+
+
+def test_each_channel_is_checked_against_its_own_axis_limit():
+    df = _short_trial()
+    cols = [f"S_{a}" for a in ("Fx", "Fy", "Fz", "Tx", "Ty", "Tz")]
+    df[cols] = 0.0
+    limits = [10, 20, 30, 1, 2, 3]
+    for row, (col, lim) in enumerate(zip(cols, limits, strict=True), start=1):
+        df.loc[row, col] = lim + 0.5  # half a unit beyond this axis' limit only
+    meta = {"sample_rate_hz": 100.0, "sensors": {"S": {"range_force_n": [10, 20, 30],
+                                                       "range_torque_nm": [1, 2, 3]}}}
+    warnings = plausibility.run_checks(df, meta, "hhi", "f", _checks(range={"policy": "warn"}))
+    assert [w.split(" is outside")[0] for w in warnings] == [
+        "f: column S_Fx: row 1: 10.5 N at time 0.01 s",
+        "f: column S_Fy: row 2: 20.5 N at time 0.02 s",
+        "f: column S_Fz: row 3: 30.5 N at time 0.03 s",
+        "f: column S_Tx: row 4: 1.5 N*m at time 0.04 s",
+        "f: column S_Ty: row 5: 2.5 N*m at time 0.05 s",
+        "f: column S_Tz: row 6: 3.5 N*m at time 0.06 s",
+    ]
+    assert [w.split("calibrated range ")[1].split(" (")[0] for w in warnings] == [
+        "+-10 N", "+-20 N", "+-30 N", "+-1 N*m", "+-2 N*m", "+-3 N*m"]
+    assert all("(sidecar sensors.S range; 1 sample(s) outside)" in w for w in warnings)
+
+
+def test_run_checks_passes_the_configured_saturation_thresholds():
+    df = _short_trial()
+    df.loc[100:104, "E_Fx"] = 40.0  # 5 samples held at the 40 N limit (inside the range)
+    meta = {"sample_rate_hz": 100.0}
+    (warning,) = plausibility.run_checks(df, meta, "hhi", "f", None)
+    assert warning == (
+        "f: column E_Fx: row 100: saturated: 5 identical samples of 40 N from time 1.0 s, at "
+        "100% of the calibrated range +-40 N (ATI Mini40/SI-40-2 (default); 5 saturated "
+        "sample(s) in this channel). Fix: re-record with a larger calibration, or accept it "
+        "with io.checks.saturation.policy: warn.")
+    assert plausibility.run_checks(df, meta, "hhi", "f",
+                                   _checks(saturation={"min_samples": 6})) == []
+    assert plausibility.run_checks(df, meta, "hhi", "f",
+                                   _checks(saturation={"fraction": 1.01})) == []
+    assert plausibility.run_checks(df, meta, "hhi", "f",
+                                   _checks(saturation={"policy": "off"})) == []
+    assert _problem(df, meta, _checks(saturation={"policy": "error"})).startswith(
+        "rec/T01.parquet: column E_Fx: row 100: saturated: 5 identical samples")
+    # range off, saturation on: the limits are still read
+    assert len(plausibility.run_checks(df, meta, "hhi", "f",
+                                       _checks(range={"policy": "off"}))) == 1
+
+
+def test_run_checks_takes_the_rate_and_gap_settings_from_the_config():
+    df = _short_trial().drop(index=range(200, 210)).reset_index(drop=True)  # 10 lost
+    meta = {"sample_rate_hz": 100.0}
+    assert _problem(df, meta, None) == (
+        "rec/T01.parquet: time: row 200: time gap of 0.11 s between time[199] = 1.99 s and "
+        "time[200] = 2.1 s skips 10 samples at 100 Hz (allowed 5). Fix: re-export the "
+        "missing samples, or raise io.checks.time_gap.max_samples.")
+    assert plausibility.run_checks(df, meta, "hhi", "f", _checks(time_gap={"max_samples": 10})) \
+        == []
+    assert plausibility.run_checks(df, meta, "hhi", "f", None, time_from_rate=True) == []
+    assert plausibility.run_checks(df, meta, "hhi", "f",
+                                   _checks(time_gap={"policy": "off"})) == []
+    # the declared rate is checked against io.checks.sample_rate (min_hz, max_hz)
+    ok = _short_trial()
+    assert _problem(ok, {"sample_rate_hz": "2500"}, None, time_from_rate=True) == (
+        "rec/T01.parquet: sample_rate_hz: 2500 Hz is outside the supported 100-2000 Hz. Fix: "
+        "check the declared rate (Hz, not kHz) in the sidecar or import.yaml.")
+    assert plausibility.run_checks(ok, {"sample_rate_hz": 2500.0}, "hhi", "f",
+                                   _checks(sample_rate={"max_hz": 3000}),
+                                   time_from_rate=True) == []
+    assert _problem(ok, {"sample_rate_hz": 100.0}, _checks(sample_rate={"min_hz": 120}))\
+        .startswith("rec/T01.parquet: sample_rate_hz: 100 Hz is outside the supported "
+                    "120-2000 Hz")
+    assert plausibility.run_checks(ok, {"sample_rate_hz": 50.0}, "hhi", "f",
+                                   _checks(sample_rate={"policy": "off"}),
+                                   time_from_rate=True) == []
+
+
+def test_the_minimum_duration_is_the_studys_own():
+    from io_data import make_frame
+
+    hri = make_frame("hri", n=250)  # 1.992 s at 125 Hz: the pHRI minimum is 2 s
+    hri["rot_y"] = 1.0  # tilted by 57 deg: the tilt checks are pHHI only
+    meta = {"sample_rate_hz": 125.0}
+    assert _problem(hri, meta, None, study="hri") == (
+        "rec/T01.parquet: time: trial lasts 1.992 s (250 samples), shorter than the minimum "
+        "2 s. Fix: export the whole trial (a truncated file?), or lower "
+        "io.checks.min_duration in import.yaml if such short trials are intended.")
+    assert plausibility.run_checks(hri, meta, "hri", "f",
+                                   _checks(min_duration={"hri": 1.992})) == []
+    assert plausibility.run_checks(hri, meta, "hri", "f",
+                                   _checks(min_duration={"policy": "off"})) == []
+    hhi = _short_trial()  # 5.99 s
+    assert _problem(hhi, {"sample_rate_hz": 100.0}, _checks(min_duration={"hhi": 6.0}))\
+        .startswith("rec/T01.parquet: time: trial lasts 5.99 s (600 samples), shorter than "
+                    "the minimum 6 s.")
+
+
+def test_run_checks_passes_the_tilt_settings_and_the_declared_orientation():
+    df = _short_trial()
+    df["rot_y"] = np.where(df["time"] < 1.0, np.radians(15.0), 0.0)  # tilted for 1 s
+    meta = {"sample_rate_hz": 100.0,
+            "orientation": {"format": "quaternion_wxyz", "columns": ["a", "b", "c", "d"]}}
+    # the 4 s rest window is mostly level: passes; a 1.5 s window is mostly tilted
+    assert plausibility.run_checks(df, meta, "hhi", "f", None) == []
+    assert _problem(df, meta, _checks(rest_tilt={"window_s": 1.5})).startswith(
+        "rec/T01.parquet: orientation quaternion_wxyz ['a', 'b', 'c', 'd']: the object is "
+        "tilted by 15 deg from level (median over the first 1.5 s, while it rests on the "
+        "table before the start beep; allowed 10 deg). Fix: check the quaternion component "
+        "order")
+    assert plausibility.run_checks(df, meta, "hhi", "f",
+                                   _checks(rest_tilt={"window_s": 1.5, "max_deg": 15.5})) == []
+    assert plausibility.run_checks(df, meta, "hhi", "f",
+                                   _checks(rest_tilt={"window_s": 1.5, "policy": "off"})) == []
+    # carry tilt: 100 of 600 samples tilted, so the 90th percentile is 15 deg
+    warned = plausibility.run_checks(
+        df, meta, "hhi", "f", _checks(carry_tilt={"percentile": 90.0, "max_deg": 12.0,
+                                                  "policy": "warn"}))
+    assert warned == [
+        "f: orientation quaternion_wxyz ['a', 'b', 'c', 'd']: the object tilts by 15 deg from "
+        "level during the trial (the 90th percentile; allowed 12 deg): the task turns it "
+        "about the vertical only, so a yaw is being read as a tilt. Fix: check the quaternion "
+        "component order (quaternion_wxyz: scalar first, quaternion_xyzw: scalar last) or the "
+        "Euler convention (intrinsic x-y-z, rot_x = yaw about the vertical object x-axis) and "
+        "the columns' order in orientation.columns; or set io.checks.carry_tilt.policy: off "
+        "if the object was really tilted."]
+    assert plausibility.run_checks(
+        df, meta, "hhi", "f", _checks(carry_tilt={"percentile": 80.0, "max_deg": 12.0})) == []
+    assert plausibility.run_checks(
+        df, meta, "hhi", "f", _checks(carry_tilt={"percentile": 90.0, "max_deg": 15.5})) == []
+    assert plausibility.run_checks(
+        df, meta, "hhi", "f", _checks(carry_tilt={"percentile": 90.0, "max_deg": 12.0,
+                                                  "policy": "off"})) == []
+
+
+def test_checks_a_config_leaves_out_take_the_defaults_which_stay_unchanged():
+    from hapsal.io.plausibility import DEFAULT_CHECKS, _merged_checks
+
+    before = copy.deepcopy(DEFAULT_CHECKS)
+    cfg = _io()
+    cfg["checks"] = {"saturation": {"min_samples": 3}}
+    merged = _merged_checks(typed_io(cfg).checks)
+    assert merged == {**before, "saturation": {"policy": "warn", "min_samples": 3,
+                                               "fraction": 0.9}}
+    assert DEFAULT_CHECKS == before  # the override went into a copy
+    assert _merged_checks(None) == before
+    cfg["checks"] = {"rest_tilt": {"policy": "loud"}}
+    with pytest.raises(HapsalInputError) as err:
+        _merged_checks(typed_io(cfg).checks)
+    assert str(err.value) == ("<config>: io.checks.rest_tilt.policy: 'loud' is not a policy. "
+                              "Fix: use one of ['error', 'warn', 'off'].")
+
+
+def test_a_plateau_from_the_first_sample_is_found():
+    t = np.arange(6) * 0.5
+    v = np.array([2.0, 2.0, 2.0, 0.5, 0.25, 0.0])  # rows 0-2 held at the 2 N*m limit
+    field, problem, _ = plausibility.check_saturation(v, "S_Tz", 2.0, t, 3, 0.9, "src")
+    assert field == "column S_Tz: row 0"
+    assert problem.startswith("saturated: 3 identical samples of 2 N*m from time 0.0 s")
+
+
+def test_the_tilt_limits_are_inclusive():
+    a = 0.25  # rad about the horizontal object y-axis, on every sample
+    tilt = float(np.degrees(np.arccos(np.cos(a))))  # 14.3 deg
+    frame = pd.DataFrame({"time": np.arange(10) * 0.5, "rot_x": 1.0, "rot_y": a, "rot_z": 0.0})
+    assert plausibility.check_rest_tilt(frame, 2.0, tilt, None) is None
+    assert plausibility.check_carry_tilt(frame, tilt, 99.0, None) is None
+    assert plausibility.check_rest_tilt(frame, 2.0, tilt - 1e-9, None) is not None
+    assert plausibility.check_carry_tilt(frame, tilt - 1e-9, 99.0, None) is not None
+
+
+def test_the_rest_window_counts_from_the_first_sample_and_includes_its_end():
+    # tilted by 20 deg at t = 1 s and 2 s, level at 0 s and 3 s: the median over the
+    # first 2 s (three samples, the one at exactly 2 s included) is the tilted one
+    a = np.radians(20.0)
+    frame = pd.DataFrame({"time": [10.0, 11.0, 12.0, 13.0], "rot_x": 0.0,
+                          "rot_y": [0.0, a, a, 0.0], "rot_z": 0.0})
+    assert plausibility.rest_tilt_deg(frame, 2.0) == pytest.approx(20.0, abs=1e-9)
+    # over 3 s the two level samples even out: the median cos is (1 + cos 20 deg) / 2
+    assert plausibility.rest_tilt_deg(frame, 3.0) == pytest.approx(
+        np.degrees(np.arccos((1 + np.cos(a)) / 2)), abs=1e-9)
+    field, problem, fix = plausibility.check_rest_tilt(frame, 2.0, 10.0, {
+        "format": "matrix", "columns": ["m1", "m2"]})
+    assert field == "orientation matrix ['m1', 'm2']"
+    assert problem == ("the object is tilted by 20 deg from level (median over the first 2 s, "
+                       "while it rests on the table before the start beep; allowed 10 deg)")
+    assert fix == (
+        "check the quaternion component order (quaternion_wxyz: scalar first, "
+        "quaternion_xyzw: scalar last) or the Euler convention (intrinsic x-y-z, rot_x = yaw "
+        "about the vertical object x-axis) and the columns' order in orientation.columns; or "
+        "set io.checks.rest_tilt.policy: off if the object did not start level")
+
+
+def test_a_bad_sensor_entry_met_by_run_checks_names_the_trial_file():
+    meta = {"sample_rate_hz": 100.0, "sensors": {"S": {"calibration": "bogus"}}}
+    assert _problem(_short_trial(), meta, None).startswith(
+        "rec/T01.parquet: sidecar sensors.S.calibration: unknown calibration 'bogus'. Fix: use "
+        "one of ['Mini40/SI-20-1'")
