@@ -250,12 +250,6 @@ def out_dir(output, index=0):
     return str(Path(output[index]).parent)
 
 
-def stage_files(pattern, study, subject, trials):
-    """``pattern`` (``{trial}``) over ``trials`` of one subject: the per-trial files a
-    stage reads or writes inside a per-subject folder (``Plan.stage_dirs``)."""
-    return [pattern.format(study=study, subject=subject, trial=t) for t in trials]
-
-
 # Where each input of the paper comparison and of the README block lives (role -> path):
 # the workflow's layout, one file each (the package knows only the roles).
 with open(workflow.source_path("../paper_comparison_inputs.yaml")) as _fh:

@@ -90,10 +90,10 @@ rule task_metrics_hri:
         io=lambda w: _params.recorded_io_flag(
             SUBJECT_IO[w.subject], w.subject, IMPORT_SPECS[w.subject]
         ),
-        torque=lambda w: stage_files(
+        torque=lambda w: study_files(
             "results/hri/torque/{subject}/{trial}.parquet",
             "hri",
-            w.subject,
+            [w.subject],
             HRI_VALID_TRIALS,
         ),
         sidecars=lambda w: validation_sidecars(w.subject),

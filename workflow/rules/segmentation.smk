@@ -45,16 +45,16 @@ for _study in STUDIES:
                 if (files := segment_raw_files(st, w.subject))
                 else ""
             ),
-            tables=lambda w, st=_study: stage_files(
+            tables=lambda w, st=_study: study_files(
                 "results/{study}/torque/{subject}/{trial}.parquet",
                 st,
-                w.subject,
+                [w.subject],
                 STUDY_TRIALS[st],
             ),
-            segments=lambda w, st=_study: stage_files(
+            segments=lambda w, st=_study: study_files(
                 "results/{study}/segments/{subject}/{trial}.csv",
                 st,
-                w.subject,
+                [w.subject],
                 STUDY_TRIALS[st],
             ),
             # pHRI: Q_START as the controller that produced the recording reads it

@@ -47,8 +47,8 @@ for _name, (_study, _trials, _subjects, _trial_file) in TORQUE_PLANS.items():
             raw=lambda w, st=_study, tr=_trials, f=_trial_file: [
                 f(st, w.subject, t) for t in tr
             ],
-            tables=lambda w, st=_study, tr=_trials: stage_files(
-                "results/{study}/torque/{subject}/{trial}.parquet", st, w.subject, tr
+            tables=lambda w, st=_study, tr=_trials: study_files(
+                "results/{study}/torque/{subject}/{trial}.parquet", st, [w.subject], tr
             ),
         shell:
             "hapsal torque --study {params.study} --params-json {params.cfg:q}"
