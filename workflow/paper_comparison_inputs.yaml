@@ -11,6 +11,7 @@ confusion_FPB_hhi: results/hhi/classification/FPB_rf/confusion.csv
 confusion_WPB_hhi: results/hhi/classification/WPB_rf/confusion.csv
 ci_hhi: results/hhi/compare/ci.csv
 dataset_prov_hhi: results/hhi/dataset.parquet.prov.json
+dataset_prov_hri: results/hri/dataset.parquet.prov.json
 repeated_splits_claims_hhi: results/tables/repeated_splits_claims_hhi.csv
 repeated_splits_summary_hhi: results/tables/repeated_splits_summary_hhi.csv
 repeated_splits_hhi: results/tables/repeated_splits_hhi.csv
@@ -32,4 +33,5 @@ tukey_oracle_hri: results/tables/tukey_oracle_hri.csv
 online_quality_hri: results/tables/online_quality_hri.csv
 handover_sensitivity_hri: results/tables/handover_sensitivity_hri.csv
 deviations_hri: results/tables/deviations_hri.csv
+rate_sensitivity_hri: results/tables/rate_sensitivity_hri.csv
 cohort_redraws_summary_hri: results/tables/cohort_redraws_hri_summary.csv

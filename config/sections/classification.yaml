@@ -28,11 +28,14 @@ classification:
     # k-th trial of the sorted ids (3 -> T03, T06, T09, T12).
     test_trials: [T04, T08, T10, T11]
     # Decimate the 1 kHz features to this rate before training and testing; null = full rate.
-    # 25 Hz: human force/torque is band-limited well below the 12.5 Hz Nyquist frequency of
-    # 25 Hz (the behaviours last seconds), each forest costs half of 50 Hz, and whether the
-    # rate moves the result is measured in every run (rate_sensitivity_hz below:
-    # results/tables/rate_sensitivity_hhi.csv; docs/chapter2_reading.md).
-    rate_hz: 25
+    # Rows are training samples, not a signal to reconstruct (hapsal.classification.models.
+    # decimate), so the rate sets how many of the highly correlated consecutive samples a
+    # forest sees. 10 Hz keeps the default run inside its budget of 55 calibration forests
+    # (K = 10 splits; docs/speed.md section 7): each forest costs about 2.7 times less than
+    # at 25 Hz. What the rate does to the result is measured in every run (the rate curve,
+    # rate_sensitivity_hz below: results/tables/rate_sensitivity_hhi.csv) and the full
+    # 1 kHz point by `snakemake wpb_rate_1000` (docs/chapter2_reading.md "Training rate").
+    rate_hz: 10
     forward_max: 30             # forward selection over the first 1..forward_max MDI-ranked features
     forward_chunk: 6            # subset sizes per job (one start-up each); 1 = one job per size (cluster)
     # Beyond the paper: how much the trial split moves the numbers. K splits drawn from a
@@ -45,15 +48,22 @@ classification:
       seed: 20240611
       scheme: one_repetition    # n_test_trials scenarios, one repetition each (the other trains); or 'trials'
       n_test_trials: 4          # the paper's 4 of 12 trials
-    # WPB on the default split at these rates (Hz; integer divisors of hhi.sample_rate_hz);
-    # 1000 Hz is the extra target `snakemake wpb_rate_1000` (not in `all`). 250 Hz is left
-    # out of the default run for the 2-core 10-minute budget (its forest alone costs more than
-    # the three others together: results/benchmarks/train_rate_hhi/); add it here on a larger machine.
-    rate_sensitivity_hz: [25, 50, 100]
+    # WPB on the default split at these rates (Hz; integer divisors of hhi.sample_rate_hz),
+    # the default rate_hz among them (its forest is the classification table's own); 1000 Hz
+    # is the extra target `snakemake wpb_rate_1000` (not in `all`). Higher rates are left out
+    # of the default run for its budget (a forest's cost grows a little faster than its rows:
+    # results/benchmarks/train_rate_hhi/); add 100 or 250 here on a larger machine.
+    rate_sensitivity_hz: [10, 25, 50]
     # Twin only: these sets also trained/tested on the twins' ground-truth labels (a separate
     # analysis; the default labels never come from the ground truth). [] disables it.
     label_ablation_feature_sets: [FPB, WPB]
   hri:
     classes: [WH, CD, CP]       # Table 3.1 behaviours
     test_trials: 4              # every 4th of the 32 training trials -> 24 train / 8 test (3.2.1.3)
-    rate_hz: null               # 125 Hz: train at the control rate the online classifier runs at
+    # The forest is trained and tested on the 125 Hz features decimated to this rate (every
+    # 5th sample) and then runs online at the full 125 Hz control rate ("All data is
+    # acquired at 125 Hz", 3.1.1; 3.2.1.3 does not say which samples train it). For the
+    # budget of docs/speed.md section 7: the 125 Hz forest costs about 5 times more. The
+    # 125 Hz reading is measured by `snakemake hri_rate_125` (not in `all`:
+    # results/tables/rate_sensitivity_hri.csv; docs/chapter3_reading.md).
+    rate_hz: 25

@@ -237,8 +237,10 @@ def test_config_section_is_valid_and_usable():
         "T04", "T08", "T10", "T11"]
     hri_trials = [f"T{i:02d}" for i in range(1, 33)]
     assert len(split_trial_ids(hri_trials, typed_cls.hri.test_trials)[1]) == 8
-    df = pd.DataFrame({"subject": "A", "trial": "T01", "x": range(100)})
-    assert len(decimate(df, 1000, typed_cls.hhi.rate_hz)) == 3  # 25 Hz: rows 0, 40, 80
+    df = pd.DataFrame({"subject": "A", "trial": "T01", "x": range(250)})
+    # 10 Hz from 1 kHz: rows 0, 100, 200; the pHRI forest's 25 Hz from 125 Hz: every 5th
+    assert decimate(df, 1000, typed_cls.hhi.rate_hz)["x"].tolist() == [0, 100, 200]
+    assert decimate(df, 125, typed_cls.hri.rate_hz)["x"].tolist() == list(range(0, 250, 5))
     rs = typed_cls.hhi.repeated_splits
     assert rs.n_test_trials == 4 and rs.scheme == "one_repetition" and rs.k >= 1
     assert typed_cls.hhi.rate_hz in typed_cls.hhi.rate_sensitivity_hz

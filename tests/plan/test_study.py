@@ -204,3 +204,15 @@ def test_plan_lookups_answer_as_the_sheet_functions_do(tmp_path):
         plan.raw_trial("hhi", "S03", "T02")
     assert plan.validation_trial("RV01", "T03") == "results/hri/validation/RV01/T03.parquet"
     assert plan.seed_of("S01") == 1001
+
+
+@pytest.mark.parametrize(("rate_hz", "expected"), [
+    (25, {"25": "results/hri/classification/WPB_rf", "125": "results/hri/rates/125/WPB_rf"}),
+    (None, {"125": "results/hri/classification/WPB_rf"}),   # trained at the control rate
+    (125, {"125": "results/hri/classification/WPB_rf"}),
+])
+def test_the_phri_rate_table_pairs_the_forest_with_the_control_rate(tmp_path, rate_hz,
+                                                                    expected):
+    cfg = tiny_config()
+    cfg["classification"]["hri"]["rate_hz"] = rate_hz
+    assert plan_of(tmp_path, PHRI, cfg).hri_rate_runs == expected

@@ -43,9 +43,10 @@ def test_phri_subjects_add_the_chapter3_targets(tmp_path):
     plan = plan_of(tmp_path, TWO_DYADS + PHRI)
     ch3 = ["results/tables/segmentation_agreement_hri.csv", "results/hri/compare/ci.csv",
            "results/tables/anova_hri.csv", "results/tables/online_quality_hri.csv",
-           "results/tables/handover_sensitivity_hri.csv", "results/tables/deviations_hri.csv",
-           *fig("fig3_7_confusion")]
+           "results/tables/handover_sensitivity_hri.csv", *fig("fig3_7_confusion")]
     assert all_targets(plan, report=False)[-len(ch3):] == ch3
+    # the deviations table (rule deviations_hri) is outside `all`: the budget, docs/speed.md
+    assert "results/tables/deviations_hri.csv" not in all_targets(plan)
 
 
 def test_stages_switch_chapters_off(tmp_path):
@@ -65,6 +66,14 @@ def test_paper_comparison_roles_follow_the_chapters(tmp_path):
     both = paper_comparison_inputs(plan_of(tmp_path, TWO_DYADS + PHRI), files)
     assert {"ci_hri", "tukey_hri", "online_quality_hri"} <= set(both)
     assert all(both[r] == files[r] for r in both)
+    # the targets outside `all` are read only when a run left them
+    assert "deviations_hri" not in both
+    assert "rate_sensitivity_hri" not in both and "dataset_prov_hri" in both
+    ran = paper_comparison_inputs(plan_of(tmp_path, TWO_DYADS + PHRI), files,
+                                  deviations_run=True, hri_rate_run=True)
+    assert set(ran) - set(both) == {"deviations_hri", "rate_sensitivity_hri"}
+    assert "deviations_hri" not in paper_comparison_inputs(plan_of(tmp_path, TWO_DYADS), files,
+                                                           deviations_run=True)
 
 
 def test_glance_inputs_take_the_reference_and_the_provenance(tmp_path):

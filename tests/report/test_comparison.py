@@ -513,7 +513,10 @@ def test_deviations_rows_give_both_windows_the_effect_against_old_and_the_handov
     assert "| alt_ramp_1.0s | ramp 1 s | 18.00 [28.00] | 40.00 [50.00] | -6.00 / -1.00 | 1.04 " \
            "| -50.00 [-40.00] |" in lines
     assert any("Trials per variant: 108." in x for x in lines)
-    assert deviations_lines({}) == []  # optional role: no section without it
+    # optional role (rule deviations_hri is outside `all`): without it, how to add it
+    missing = deviations_lines({})
+    assert len(missing) == 2 and "`snakemake --cores 2 deviations_hri` measures it" in missing[1]
+    assert not any(x.startswith("|") for x in missing)
 
 
 def test_segmentation_readings_rows_give_each_reading_its_recalls_and_kappa(tmp_path):
@@ -556,3 +559,35 @@ def test_segmentation_by_resolution_rows_give_each_group_and_the_capped_count(tm
     assert not any("duration cap" in x for x in segmentation_by_resolution_lines(
         {"segmentation_by_resolution_hhi": path})[-2:])
     assert segmentation_by_resolution_lines({}) == []
+
+
+def test_the_phri_section_states_the_training_rate_beside_the_control_rate(tmp_path):
+    res = _hri_results(tmp_path)
+    ref = yaml.safe_load((ROOT / "config/paper_reference.yaml").read_text())["hri"]
+    prov = res / "hri/dataset.parquet.prov.json"
+    prov.write_text(json.dumps({"config": {"rate_hz": 25.0, "source_rate_hz": 125.0}}))
+    inputs = inputs_from_results(res)
+    assert inputs["dataset_prov_hri"] == prov
+    text = "\n".join(hri_section(ref, inputs, alpha=0.05))
+    assert "trains and tests on features decimated to 25 Hz and classifies online at the " \
+           "125 Hz control rate" in text
+    prov.write_text(json.dumps({"config": {"rate_hz": None, "source_rate_hz": 125.0}}))
+    text = "\n".join(hri_section(ref, inputs, alpha=0.05))
+    assert "trains and tests on every sample of the control rate" in text
+    prov.unlink()
+    assert "decimated" not in "\n".join(hri_section(ref, inputs_from_results(res), alpha=0.05))
+
+
+def test_a_phri_rate_run_adds_its_table_to_the_phri_section(tmp_path):
+    res = _hri_results(tmp_path)
+    ref = yaml.safe_load((ROOT / "config/paper_reference.yaml").read_text())["hri"]
+    assert "Training rate of the pHRI forest" not in "\n".join(
+        hri_section(ref, inputs_from_results(res), alpha=0.05))  # no hri_rate_125 run
+    pd.DataFrame([{"rate_hz": r, "feature_set": "WPB", "n_train": n, "n_test": n // 3,
+                   "accuracy_pct": a, "ber": b, "accuracy_pct_low": a - 1,
+                   "accuracy_pct_high": a + 1, "ber_low": b - 0.01, "ber_high": b + 0.01}
+                  for r, n, a, b in ((25.0, 300, 96.15, 0.045), (125.0, 1500, 96.36, 0.042))]
+                 ).to_csv(res / "tables/rate_sensitivity_hri.csv", index=False)
+    text = "\n".join(hri_section(ref, inputs_from_results(res), alpha=0.05))
+    assert "| 25 | 300 / 100 | 96.15 | [95.15, 97.15] | 0.045 |" in text
+    assert "| 125 | 1500 / 500 | 96.36 | [95.36, 97.36] | 0.042 |" in text

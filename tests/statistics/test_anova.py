@@ -18,6 +18,7 @@ from hapsal.statistics.anova import (
     percent_reduction,
     rm_anova,
     tukey,
+    tukey_q_crit,
     tukey_statsmodels,
 )
 from hapsal.statistics.task_performance import subject_cells
@@ -448,3 +449,15 @@ def test_missing_value_message_counts_rows_and_names_the_first():
                                          r"\['TCT', 'condition'\] \(first data row 4\); drop "
                                          r"or fill them before the ANOVA$"):
         one_way_anova(cell, "TCT", "condition")
+
+
+def test_tukey_critical_value_matches_the_table_and_is_computed_once_per_design():
+    # printed studentized-range tables: q_0.95(3, 12) = 3.77, q_0.95(4, 20) = 3.96,
+    # q_0.99(3, 12) = 5.05
+    tukey_q_crit.cache_clear()
+    assert tukey_q_crit(0.05, 3, 12) == pytest.approx(3.7729, abs=1e-4)
+    assert tukey_q_crit(0.05, 4, 20) == pytest.approx(3.9583, abs=1e-4)
+    assert tukey_q_crit(0.01, 3, 12) == pytest.approx(5.0459, abs=1e-4)
+    assert tukey_q_crit(0.05, 3, 12) == float(studentized_range.ppf(0.95, 3, 12))
+    info = tukey_q_crit.cache_info()
+    assert (info.hits, info.misses) == (1, 3)

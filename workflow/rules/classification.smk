@@ -373,10 +373,11 @@ rule train_rate_hhi:
         runtime=lambda w: 30 if float(w.rate) <= 250 else 120,
     params:
         cfg=TRAIN["hhi", "rf"],
+        study="hhi",
         out=lambda w, output: out_dir(output),
     shell:
-        "hapsal train-eval --study hhi --params-json {params.cfg:q} --dataset {input}"
-        " --feature-set WPB --model rf --n-jobs {threads}"
+        "hapsal train-eval --study {params.study} --params-json {params.cfg:q}"
+        " --dataset {input} --feature-set WPB --model rf --n-jobs {threads}"
         " --out-dir {params.out} > {log} 2>&1"
 
 
@@ -429,6 +430,60 @@ use rule rate_sensitivity_hhi as wpb_rate_1000 with:
     params:
         cfg=BOOTSTRAP,
         args=rate_table_args(list(RATE_RUNS) + ["1000"]),
+
+
+# Not in `all`: the pHRI forest trained at the 125 Hz control rate itself, beside the
+# default `classification.hri.rate_hz` (docs/chapter3_reading.md "Training rate";
+# `snakemake --cores 2 hri_rate_125` writes results/tables/rate_sensitivity_hri.csv).
+use rule dataset_rate_hhi as dataset_rate_hri with:
+    input:
+        expand(
+            "results/hri/features/{subject}.parquet", subject=DATASET_SUBJECTS["hri"]
+        ),
+    output:
+        data="results/hri/rates/{rate}/dataset.parquet",
+        prov="results/hri/rates/{rate}/dataset.parquet.prov.json",
+    log:
+        "results/logs/dataset_rate_hri/{rate}.log",
+    benchmark:
+        "results/benchmarks/dataset_rate_hri/{rate}.tsv"
+    params:
+        source=SOURCE_RATE["hri"],
+
+
+use rule train_rate_hhi as train_rate_hri with:
+    input:
+        "results/hri/rates/{rate}/dataset.parquet",
+    output:
+        run_files("results/hri/rates/{rate}/WPB_rf", extra=["mdi.csv"]),
+    log:
+        "results/logs/train_rate_hri/{rate}.log",
+    benchmark:
+        "results/benchmarks/train_rate_hri/{rate}.tsv"
+    params:
+        cfg=TRAIN["hri", "rf"],
+        study="hri",
+        out=lambda w, output: out_dir(output),
+
+
+use rule rate_sensitivity_hhi as hri_rate_125 with:
+    input:
+        [
+            f"{d}/{n}"
+            for d in HRI_RATE_RUNS.values()
+            for n in ("metrics.json", "predictions.parquet")
+        ],
+    output:
+        csv="results/tables/rate_sensitivity_hri.csv",
+        md="results/tables/rate_sensitivity_hri.md",
+        prov="results/tables/rate_sensitivity_hri.csv.prov.json",
+    log:
+        "results/logs/hri_rate_125.log",
+    benchmark:
+        "results/benchmarks/hri_rate_125/all.tsv"
+    params:
+        cfg=BOOTSTRAP,
+        args=(" ".join(HRI_RATE_RUNS), " ".join(HRI_RATE_RUNS.values())),
 
 
 # Label-source ablation (twin only): features labelled by the twin's ground truth, all

@@ -156,6 +156,7 @@ HHI_SPLITS = PLAN.hhi_splits
 SPLIT_RUNS = PLAN.split_runs
 SPLIT_DIRS = PLAN.split_dirs
 RATE_RUNS = PLAN.rate_runs
+HRI_RATE_RUNS = PLAN.hri_rate_runs
 HHI_RATE_KEY = PLAN.hhi_rate_key
 ABLATION_SETS = PLAN.ablation_sets
 ABLATION_DIRS = PLAN.ablation_dirs
@@ -259,12 +260,18 @@ with open(workflow.source_path("../glance_inputs.yaml")) as _fh:
 
 
 def paper_comparison_inputs(wildcards):
-    # The last `snakemake twin_sensitivity` run's claims (and `cohort_redraws_hri` run's
-    # summary) are an input only when the file exists at DAG-build time (a fresh default
+    # The outputs of the targets outside `all` (the last `snakemake twin_sensitivity` run's
+    # claims, the `cohort_redraws_hri` summary, the `deviations_hri` and `hri_rate_125`
+    # tables) are an input only when the file exists at DAG-build time (a fresh default
     # run never schedules those targets), taken as on disk (before_update: no producer is
     # looked up, so a config change that would re-run them does not make `snakemake`
     # re-run them; docs/twin_sensitivity.md).
-    optional = ("twin_sensitivity_claims_hhi", "cohort_redraws_summary_hri")
+    optional = (
+        "twin_sensitivity_claims_hhi",
+        "cohort_redraws_summary_hri",
+        "deviations_hri",
+        "rate_sensitivity_hri",
+    )
     ran = [os.path.exists(COMPARISON_FILES[role]) for role in optional]
     paths = _targets.paper_comparison_inputs(PLAN, COMPARISON_FILES, *ran)
     for role in optional:

@@ -125,6 +125,8 @@ class Plan:
     hri_valid_plan: list[tuple[str, str, str]]
     hri_extra_conditions: list[str]
     handover_n: int
+    hri_rate_key: str = "125"    # classification.hri.rate_hz (null: the recording rate)
+    hri_source_key: str = "125"  # twin_hri.sample_rate_hz, the control rate
     feature_sets: list[str] = field(default_factory=lambda: list(FEATURE_SET_NAMES))
 
     # ------------------------------------------------------------ subjects and trials
@@ -285,6 +287,14 @@ class Plan:
                 for d in (f"results/hhi/classification/{s}_rf",
                           f"results/hhi/ablation_truth/{s}_rf")]
 
+    @property
+    def hri_rate_runs(self) -> dict[str, str]:
+        """Rate key -> WPB run of the pHRI rate table (target ``hri_rate_125``, outside
+        `all`): the default rate is the pHRI forest itself, beside the control rate."""
+        runs = {self.hri_rate_key: "results/hri/classification/WPB_rf"}
+        runs.setdefault(self.hri_source_key, f"results/hri/rates/{self.hri_source_key}/WPB_rf")
+        return runs
+
     def rate_table_args(self, rates: list[str]) -> tuple[str, str]:
         """(rates, run dirs) of the rate-sensitivity table; the default rate is the WPB run."""
         dirs = [self.rate_runs.get(r, f"results/hhi/rates/{r}/WPB_rf") for r in rates]
@@ -385,4 +395,7 @@ def build_plan(config: dict, sheet: pd.DataFrame) -> Plan:
                                         va.get("extra_conditions")),
         hri_extra_conditions=list(twin_hri["validation"].get("extra_conditions") or []),
         handover_n=int(twin_hri["handover_sensitivity"]["subjects"]),  # schema default 2
+        hri_rate_key=rate_key(config["classification"]["hri"]["rate_hz"]
+                              or twin_hri["sample_rate_hz"]),
+        hri_source_key=rate_key(twin_hri["sample_rate_hz"]),
     )

@@ -57,8 +57,8 @@ def chapter3_targets(plan: Plan) -> list[str]:
         targets += ["results/tables/online_quality_hri.csv"]
     if plan.handover_sensitivity_subjects():
         targets += ["results/tables/handover_sensitivity_hri.csv"]
-    if plan.deviations_subjects():
-        targets += ["results/tables/deviations_hri.csv"]
+    # not the deviations table (rule deviations_hri): outside `all` for the budget of
+    # docs/speed.md section 7, read by the paper comparison when a run left it
     return targets + chapter3_figures(plan)
 
 
@@ -90,19 +90,21 @@ def hri_comparison_inputs(plan: Plan) -> list[str]:
         out.append("results/tables/online_quality_hri.csv")
     if plan.handover_sensitivity_subjects():
         out.append("results/tables/handover_sensitivity_hri.csv")
-    if plan.deviations_subjects():
-        out.append("results/tables/deviations_hri.csv")
     return out
 
 
 def paper_comparison_inputs(plan: Plan, files: dict[str, str],
                             twin_sensitivity_run: bool = False,
-                            cohort_redraws_run: bool = False) -> dict[str, str]:
+                            cohort_redraws_run: bool = False,
+                            deviations_run: bool = False,
+                            hri_rate_run: bool = False) -> dict[str, str]:
     """Role -> file of every input the paper comparison reads; ``files`` is the workflow's
     layout (workflow/paper_comparison_inputs.yaml: role -> path). ``twin_sensitivity_run``:
     a `snakemake twin_sensitivity` run left its claims summary (a target outside `all`, read
     only when it exists, docs/twin_sensitivity.md "In the paper comparison");
-    ``cohort_redraws_run``: likewise a `snakemake cohort_redraws_hri` run left its summary."""
+    ``cohort_redraws_run``: likewise a `snakemake cohort_redraws_hri` run left its summary;
+    ``deviations_run``: a `snakemake deviations_hri` run left the deviations table;
+    ``hri_rate_run``: a `snakemake hri_rate_125` run left the pHRI rate table."""
     roles = []
     if plan.stage_on("chapter2"):
         roles += [*[f"{t}_hhi" for t in ("classification", "loso", "mdi_ranking", "mcnemar")],
@@ -123,10 +125,14 @@ def paper_comparison_inputs(plan: Plan, files: dict[str, str],
             roles.append("label_ablation_hhi")
     chapter3 = bool(chapter3_targets(plan))
     if chapter3:
-        roles += ["ci_hri", "metrics_hri",
+        roles += ["ci_hri", "metrics_hri", "dataset_prov_hri",
                   *[f"{t}_hri" for t in ("tukey", "rm_anova", "anova", "task_metrics")]]
         if cohort_redraws_run:
             roles.append("cohort_redraws_summary_hri")
+        if deviations_run and plan.deviations_subjects():
+            roles.append("deviations_hri")
+        if hri_rate_run:
+            roles.append("rate_sensitivity_hri")
     paths = {r: files[r] for r in roles}
     if chapter3:  # the Chapter 3 tables beyond the paper's own
         role_of = {path: r for r, path in files.items()}

@@ -632,12 +632,33 @@ def handover_sensitivity_lines(inputs: Mapping[str, Path]) -> list[str]:
     return lines
 
 
+def hri_rate_lines(inputs: Mapping[str, Path], ci_pct: str = "95%") -> list[str]:
+    """The pHRI forest at its training rate and at the control rate (role
+    ``rate_sensitivity_hri``: the last ``snakemake hri_rate_125`` run, outside ``all``)."""
+    if "rate_sensitivity_hri" not in inputs:
+        return []
+    rt = _read(inputs, "rate_sensitivity_hri")
+    return ["", "Training rate of the pHRI forest (ours; the last `snakemake hri_rate_125` "
+            "run, `results/tables/rate_sensitivity_hri.csv`; 24/8 split, tested at the rate "
+            "it was trained at):", "",
+            f"| rate (Hz) | train / test samples | accuracy (%) | {ci_pct} CI | BER |",
+            "|---|---|---|---|---|",
+            *[f"| {r.rate_hz:g} | {r.n_train} / {r.n_test} | {r.accuracy_pct:.2f} | "
+              f"[{r.accuracy_pct_low:.2f}, {r.accuracy_pct_high:.2f}] | {r.ber:.3f} |"
+              for r in rt.itertuples()]]
+
+
 def deviations_lines(inputs: Mapping[str, Path]) -> list[str]:
     """The deviations table measured in this run (ours; :mod:`hapsal.hri.deviations`): per
     variant the C3_oracle and C2 reductions against C1, windows ``trial_end``
-    [``target_reached``], the effect against ``old`` and the first hand-over."""
+    [``target_reached``], the effect against ``old`` and the first hand-over. The rule
+    ``deviations_hri`` is outside ``all`` (docs/speed.md section 7): without the role, one
+    line says how to add the table."""
     if "deviations_hri" not in inputs:
-        return []
+        return ["", "The deviations table (ours, twin-only: each reading of the text that "
+                "the project makes its own changed alone, docs/chapter3_reading.md): not in "
+                "this run, it is outside the default run for its budget. `snakemake --cores 2 "
+                "deviations_hri` measures it; the next `snakemake` adds it here."]
     dv = _read(inputs, "deviations_hri")
     nan = float("nan")
     by = {(r.variant, r.window): r for r in dv.itertuples()}
@@ -768,6 +789,15 @@ def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float,
     r = ci.loc["WPB_rf"]
     import json
 
+    if "dataset_prov_hri" in inputs:
+        cfg = json.loads(_path(inputs, "dataset_prov_hri").read_text())["config"]
+        rate, source = cfg.get("rate_hz"), cfg.get("source_rate_hz")
+        lines += [(f"The pHRI forest trains and tests on features decimated to {rate:g} Hz "
+                   f"and classifies online at the {source:g} Hz control rate" if rate else
+                   "The pHRI forest trains and tests on every sample of the control rate")
+                  + " (`classification.hri.rate_hz`; `snakemake hri_rate_125` adds the "
+                  "forest at the control rate: `results/tables/rate_sensitivity_hri.csv`).", ""]
+
     m = json.loads(_path(inputs, "metrics_hri").read_text())
     p = ref["training_WPB"]
     lines += [f"| run | paper acc. (%) | ours acc. (%) | {ci_pct} CI | paper BER | ours BER "
@@ -776,6 +806,7 @@ def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float,
               f"| WH/CD/CP RF, WPB, 24/8 split | {p['accuracy']:.2f} | "
               f"{100 * m['accuracy']:.2f} | {_fmt_ci(r.add_prefix('ci_'), 'accuracy', 100)} | "
               f"{p['ber']:.3f} | {m['ber']:.3f} | {_fmt_ci(r.add_prefix('ci_'), 'ber', 1, 3)} |"]
+    lines += hri_rate_lines(inputs, ci_pct)
     if "task_metrics_hri" not in inputs:
         return lines
     tm = _read(inputs, "task_metrics_hri")

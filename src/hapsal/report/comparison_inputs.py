@@ -20,6 +20,7 @@ INPUTS: dict[str, str] = {
     "confusion_WPB_hhi": "WPB RF confusion",
     "ci_hhi": "optional: bootstrap CIs incl. pooled L1O",
     "dataset_prov_hhi": "optional: dataset provenance (training rate)",
+    "dataset_prov_hri": "optional: pHRI dataset provenance (training rate)",
     "repeated_splits_claims_hhi": "optional: claims over K trial splits (needs the next two)",
     "repeated_splits_summary_hhi": "accuracy/BER over the K splits",
     "repeated_splits_hhi": "runs of the K splits",
@@ -46,6 +47,8 @@ INPUTS: dict[str, str] = {
     "handover_sensitivity_hri": "optional: C3/C3_oracle vs C1 at forced hand-over times (ours)",
     "deviations_hri": "optional: each reading of the text changed alone, C3_oracle vs C1 "
                       "(ours)",
+    "rate_sensitivity_hri": "optional: the pHRI forest at its training rate and at the "
+                            "control rate (target hri_rate_125, ours)",
     "cohort_redraws_summary_hri": "optional: statements and reductions over the re-drawn "
                                   "validation cohorts of the last cohort_redraws_hri run",
 }

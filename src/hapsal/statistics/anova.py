@@ -20,6 +20,7 @@ note that statsmodels reports ``meandiff = mean_B - mean_A`` (the opposite sign)
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +86,17 @@ def one_way_anova(df: pd.DataFrame, dv: str, between: str) -> pd.DataFrame:
     return res[["Source", "ddof1", "ddof2", "F", "p_unc", "np2"]].reset_index(drop=True)
 
 
+@lru_cache(maxsize=256)
+def tukey_q_crit(alpha: float, k: int, dof: int) -> float:
+    """``studentized_range.ppf(1 - alpha, k, dof)``, the Tukey critical value, memoised.
+
+    SciPy finds this quantile by root-finding over a numerically integrated CDF (about
+    0.13 CPU-s a call); the report and the statistics recompute it for every metric and
+    scenario with the same few (alpha, k, dof), so one process computes each once.
+    """
+    return float(studentized_range.ppf(1.0 - alpha, k, dof))
+
+
 def tukey(df: pd.DataFrame, dv: str, between: str, alpha: float = 0.05,
           effsize: str = "hedges") -> pd.DataFrame:
     """Tukey HSD post-hoc tests (pingouin.pairwise_tukey) plus simultaneous CIs.
@@ -97,7 +109,7 @@ def tukey(df: pd.DataFrame, dv: str, between: str, alpha: float = 0.05,
     res = pg.pairwise_tukey(data=sub, dv=dv, between=between, effsize=effsize)
     k = sub[between].nunique()
     dof = len(sub) - k
-    q_crit = float(studentized_range.ppf(1.0 - alpha, k, dof))
+    q_crit = tukey_q_crit(float(alpha), int(k), int(dof))
     half = q_crit * res["se"].to_numpy(float) / np.sqrt(2.0)
     res = res.assign(q_crit=q_crit, ci_low=res["diff"] - half, ci_high=res["diff"] + half)
     return res.reset_index(drop=True)
