@@ -58,17 +58,24 @@ def copy_repo(dst: Path) -> Path:
     return dst
 
 
-def planned_shells(cwd: Path, override: dict | None = None) -> list[tuple[str, str, str]]:
-    """``(rule, outputs, shell command)`` of every job of the tiny DAG but ``all``, from
-    ``snakemake -n -p --forceall`` (no run needed); ``override`` is written to
-    ``cwd/override.yaml`` and read after the tiny config."""
+#: targets outside `all` whose rules read the same config (docs/speed.md section 7)
+OUTSIDE_ALL = ("deviations_hri", "hri_rate_125")
+
+
+def planned_shells(cwd: Path, override: dict | None = None,
+                   targets: tuple[str, ...] = ("all", *OUTSIDE_ALL)
+                   ) -> list[tuple[str, str, str]]:
+    """``(rule, outputs, shell command)`` of every job of the tiny DAG of ``targets`` (the
+    default run and the targets outside it) but ``all``, from ``snakemake -n -p
+    --forceall`` (no run needed); ``override`` is written to ``cwd/override.yaml`` and read
+    after the tiny config."""
     import yaml
 
     configfiles: tuple[str, ...] = (TEST_CONFIG,)
     if override is not None:
         (cwd / "override.yaml").write_text(yaml.safe_dump(override))
         configfiles = (TEST_CONFIG, str(cwd / "override.yaml"))
-    proc = snakemake(cwd, "-n", "-p", "--forceall", configfiles=configfiles)
+    proc = snakemake(cwd, "-n", "-p", "--forceall", *targets, configfiles=configfiles)
     jobs = []
     for block in re.split(r"\n(?=\[[A-Z][a-z]{2} [A-Z][a-z]{2} )", proc.stdout):
         rule = re.search(r"^(?:local)?rule (\w+):", block, re.M)

@@ -25,7 +25,7 @@ ALWAYS = {"record_environment"}
 
 FOREST_RULES = {
     "train_rf_hhi", "train_rf_hri", "loso_fold_hhi", "train_split_hhi", "train_rate_hhi",
-    "train_truth_hhi", "forward_hhi_01_03",
+    "train_truth_hhi", "forward_hhi_01_03", "train_rate_hri",
 }
 
 
@@ -60,7 +60,8 @@ def _changed(work, baseline, override) -> set[str]:
 def test_dry_run_lists_every_job_with_its_command(baseline):
     rules = {rule for rule, _ in baseline}
     assert {"simulate_hhi", "torque_hhi", "features", "dataset", "compare",
-            "train_rf_hri", "task_metrics_hri", "manifest"} <= rules
+            "train_rf_hri", "task_metrics_hri", "manifest",
+            "deviations_hri", "train_rate_hri", "hri_rate_125"} <= rules  # and outside `all`
     assert all(shell.startswith("hapsal ") for shell in baseline.values())
 
 
