@@ -76,11 +76,12 @@ twin_hri:
   # as mean/min/max (results/tables/cohort_redraws_hri*.csv).
   cohort_redraws:
     R: 5
-  # Ours (in `all`): the deviations table of docs/chapter3_reading.md measured on the twin
-  # (hapsal.hri.deviations; results/tables/deviations_hri.csv): 12 config variants (the
-  # earlier readings, each fix alone, the default, the other additions changed alone) x every
-  # simulated validation subject x 3 scenarios x C1, C2, C3_oracle x repetitions. Cost at
-  # 2 repetitions: 1,296 short trials, about 80 s of CPU.
+  # Ours, not in `all` (`snakemake deviations_hri`; outside the default run for its budget,
+  # docs/speed.md section 7): the deviations table of docs/chapter3_reading.md measured on
+  # the twin (hapsal.hri.deviations; results/tables/deviations_hri.csv): 12 config variants
+  # (the earlier readings, each fix alone, the default, the other additions changed alone) x
+  # every simulated validation subject x 3 scenarios x C1, C2, C3_oracle x repetitions. Cost
+  # at 2 repetitions: 1,296 short trials (CPU: results/logs/deviations_hri.log).
   deviations:
     repetitions: 2               # the validation plan's 2 (every C1/C2/C3_oracle trial)
   controller:
