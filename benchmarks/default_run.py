@@ -48,6 +48,22 @@ BUDGET_FORESTS = 55.0
 NOOP_TARGET_S = 3.0
 
 
+#: Free space the run needs where it is cloned: a finished default run holds about 1.3 GB
+#: (results/, raw/, .snakemake/); twice that leaves room for the run's temporary files.
+NEED_FREE_BYTES = 3 * 1024**3
+
+
+def free_space_problem(folder: Path, need: int = NEED_FREE_BYTES) -> str | None:
+    """Why ``folder``'s file system cannot hold a default run, or None if it can. A run
+    that fills the disk fails half-way (ENOSPC in some job) after minutes of work."""
+    free = shutil.disk_usage(folder).free
+    if free >= need:
+        return None
+    return (f"{folder}: {free / 1024**3:.1f} GB free on its file system, a default run "
+            f"needs about {need / 1024**3:.0f} GB. Fix: free some space there or give "
+            "--dir on another file system.")
+
+
 def clone_head(dest: Path, source: Path = ROOT) -> str:
     """Clone the committed ``HEAD`` of ``source`` into ``dest``; its commit id."""
     subprocess.run(["git", "clone", "-q", str(source), str(dest)], check=True)
@@ -160,6 +176,10 @@ def main(argv: Sequence[str] | None = None) -> dict[str, Any]:
     if args.dir is not None and args.dir.exists():
         p.error(f"--dir {args.dir}: already exists. Fix: give a new folder (the run must "
                 "start from a fresh clone).")
+    parent = (args.dir.parent if args.dir is not None else Path(tempfile.gettempdir()))
+    problem = free_space_problem(parent.resolve())
+    if problem:
+        p.error(problem)
     run_dir = args.dir or Path(tempfile.mkdtemp(prefix="hapsal-default-run-")) / "repo"
     try:
         commit = clone_head(run_dir)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pandas as pd
+import pytest
 from benchmark_scripts import load_script
 
 default_run = load_script("default_run.py")
@@ -60,3 +61,20 @@ def test_summary_gives_the_noop_against_its_three_second_target_in_forests():
     assert fast["noop_within_target"] is True
     assert "noop_wall_s_best" not in default_run.summarise(run, before, after, jobs,
                                                            {"fits": 0, "fit_cpu_s": 0.0})
+
+
+def test_a_file_system_without_room_for_a_run_is_refused_before_cloning(tmp_path, monkeypatch):
+    from collections import namedtuple
+
+    usage = namedtuple("usage", "total used free")
+    monkeypatch.setattr(default_run.shutil, "disk_usage",
+                        lambda path: usage(10 * 1024**3, 9 * 1024**3, 1024**3))
+    msg = default_run.free_space_problem(tmp_path)
+    assert msg == (f"{tmp_path}: 1.0 GB free on its file system, a default run needs about "
+                   "3 GB. Fix: free some space there or give --dir on another file system.")
+    assert default_run.free_space_problem(tmp_path, need=1024**3) is None  # exactly enough
+    cloned = []
+    monkeypatch.setattr(default_run, "clone_head", lambda dest: cloned.append(dest))
+    with pytest.raises(SystemExit) as exc:
+        default_run.main(["--dir", str(tmp_path / "run")])
+    assert exc.value.code == 2 and cloned == []
