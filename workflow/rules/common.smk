@@ -266,14 +266,15 @@ def paper_comparison_inputs(wildcards):
     # run never schedules those targets), taken as on disk (before_update: no producer is
     # looked up, so a config change that would re-run them does not make `snakemake`
     # re-run them; docs/twin_sensitivity.md).
-    optional = (
-        "twin_sensitivity_claims_hhi",
-        "cohort_redraws_summary_hri",
-        "deviations_hri",
-        "rate_sensitivity_hri",
-    )
-    ran = [os.path.exists(COMPARISON_FILES[role]) for role in optional]
-    paths = _targets.paper_comparison_inputs(PLAN, COMPARISON_FILES, *ran)
+    # role -> the keyword of hapsal.plan.targets.paper_comparison_inputs that adds it
+    optional = {
+        "twin_sensitivity_claims_hhi": "twin_sensitivity_run",
+        "cohort_redraws_summary_hri": "cohort_redraws_run",
+        "deviations_hri": "deviations_run",
+        "rate_sensitivity_hri": "hri_rate_run",
+    }
+    ran = {kw: os.path.exists(COMPARISON_FILES[role]) for role, kw in optional.items()}
+    paths = _targets.paper_comparison_inputs(PLAN, COMPARISON_FILES, **ran)
     for role in optional:
         if role in paths:
             paths[role] = before_update(COMPARISON_FILES[role])

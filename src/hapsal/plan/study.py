@@ -94,11 +94,12 @@ def split_dirs(splits: dict[str, list[str]], feature_sets: list[str],
             for k, test in splits.items() for s in feature_sets}
 
 
-def rate_runs(rates: list[float], default_key: str) -> dict[str, str]:
+def rate_runs(rates: list[float], default_key: str, study: str = "hhi") -> dict[str, str]:
     """Rate key -> run folder of the rate-sensitivity table; the default rate is the WPB
     forest of the classification table itself (not trained twice)."""
-    return {rate_key(r): ("results/hhi/classification/WPB_rf" if rate_key(r) == default_key
-                          else f"results/hhi/rates/{rate_key(r)}/WPB_rf") for r in rates}
+    return {rate_key(r): (f"results/{study}/classification/WPB_rf"
+                          if rate_key(r) == default_key
+                          else f"results/{study}/rates/{rate_key(r)}/WPB_rf") for r in rates}
 
 
 @dataclass(frozen=True, eq=False)
@@ -291,9 +292,8 @@ class Plan:
     def hri_rate_runs(self) -> dict[str, str]:
         """Rate key -> WPB run of the pHRI rate table (target ``hri_rate_125``, outside
         `all`): the default rate is the pHRI forest itself, beside the control rate."""
-        runs = {self.hri_rate_key: "results/hri/classification/WPB_rf"}
-        runs.setdefault(self.hri_source_key, f"results/hri/rates/{self.hri_source_key}/WPB_rf")
-        return runs
+        return rate_runs([float(self.hri_rate_key), float(self.hri_source_key)],
+                         self.hri_rate_key, "hri")
 
     def rate_table_args(self, rates: list[str]) -> tuple[str, str]:
         """(rates, run dirs) of the rate-sensitivity table; the default rate is the WPB run."""

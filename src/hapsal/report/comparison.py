@@ -66,6 +66,15 @@ def check_inputs(inputs: Mapping[str, str | Path]) -> dict[str, Path]:
     return out
 
 
+def _dataset_rates(inputs: Mapping[str, Path], role: str) -> tuple[float | None, float | None]:
+    """(training rate, recording rate) in Hz from a dataset's provenance (``hapsal
+    dataset``); the training rate is None for every sample."""
+    import json
+
+    cfg = json.loads(_path(inputs, role).read_text())["config"]
+    return cfg.get("rate_hz"), cfg.get("source_rate_hz")
+
+
 def _path(inputs: Mapping[str, Path], role: str) -> Path:
     """The file of ``role``; a role a section needs but was not given is a one-line error."""
     if role not in inputs:
@@ -790,8 +799,7 @@ def hri_section(ref: dict, inputs: Mapping[str, Path], alpha: float,
     import json
 
     if "dataset_prov_hri" in inputs:
-        cfg = json.loads(_path(inputs, "dataset_prov_hri").read_text())["config"]
-        rate, source = cfg.get("rate_hz"), cfg.get("source_rate_hz")
+        rate, source = _dataset_rates(inputs, "dataset_prov_hri")
         lines += [(f"The pHRI forest trains and tests on features decimated to {rate:g} Hz "
                    f"and classifies online at the {source:g} Hz control rate" if rate else
                    "The pHRI forest trains and tests on every sample of the control rate")
@@ -1009,9 +1017,7 @@ def paper_comparison(reference: str | Path, inputs: Mapping[str, str | Path],
     ]
     if "classification_hhi" in inputs:
         if "dataset_prov_hhi" in inputs:
-            import json
-
-            rate = json.loads(inputs["dataset_prov_hhi"].read_text())["config"].get("rate_hz")
+            rate, _ = _dataset_rates(inputs, "dataset_prov_hhi")
             lines += [f"Chapter 2 classifiers train and test on features decimated to "
                       f"{rate:g} Hz" if rate else "Chapter 2 classifiers use the full 1 kHz "
                       "stream", "(`classification.hhi.rate_hz`; features are computed at the "
